@@ -1,0 +1,142 @@
+# polaroverture: builds FFmpeg with the filter registered, runs its tests.
+# ./configure writes config.mak; "make" runs it with defaults if it is missing.
+
+-include config.mak
+
+FFMPEG_VERSION ?= 9.0.2
+FFMPEG_API     ?= 8
+PROFILE        ?= minimal
+PREFIX         ?= /usr/local
+BUILDDIR       ?= build
+
+TREE    := $(BUILDDIR)/ffmpeg
+BIN     := $(BUILDDIR)/bin
+STAMP   := $(BUILDDIR)/stamp
+FFMPEG  := $(BIN)/ffmpeg
+FFPROBE := $(BIN)/ffprobe
+PATCHES := $(sort $(wildcard patches/ffmpeg-$(FFMPEG_API)/*.patch))
+NPROC   := $(shell nproc 2>/dev/null || echo 2)
+
+# Everything of ours that goes into FFmpeg's tree, at the same relative path.
+TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
+                         libavfilter/x86/*.h libavfilter/x86/*.asm \
+                         libavfilter/x86/Makefile) \
+              tests/fate/polaroverture.mak \
+              $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-*) \
+              doc/polaroverture.texi
+
+MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
+    --disable-autodetect --enable-zlib --disable-ffplay \
+    --enable-filter=polaroverture,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac \
+    --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg \
+    --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
+    --enable-demuxer=mov,image2,rawvideo,gif,apng,wav,concat \
+    --enable-parser=png,mpeg4video,h264,aac,mjpeg,gif \
+    --enable-protocol=file,pipe --enable-indev=lavfi
+
+ifeq ($(PROFILE),full)
+FFMPEG_FLAGS := --disable-doc
+else
+FFMPEG_FLAGS := $(MINIMAL_FLAGS)
+endif
+FFMPEG_FLAGS += --prefix=$(PREFIX) $(EXTRA_FFMPEG_FLAGS)
+ifneq ($(CCACHE),)
+FFMPEG_FLAGS += --cc="$(CCACHE) gcc"
+# cache hits across clones: the tree is built in place with relative paths
+export CCACHE_NOHASHDIR := 1
+export CCACHE_BASEDIR := $(CURDIR)
+endif
+
+.PHONY: all ffmpeg check check-unit check-fate check-integration check-versions \
+        demo install upstream-patch clean distclean help
+
+all: ffmpeg
+
+config.mak:
+	./configure
+
+# --- the FFmpeg tree: unpack, patch, copy our files in, configure, build ---
+
+SOURCE_ID := $(FFMPEG_VERSION) $(FFMPEG_API) $(FFMPEG_TARBALL) $(FFMPEG_SOURCE)
+
+# Unpack again only when the source or the patches change.
+$(STAMP)/source: FORCE
+	@mkdir -p $(STAMP)
+	@echo '$(SOURCE_ID)' | cmp -s - $@ || echo '$(SOURCE_ID)' > $@
+
+$(STAMP)/patched: $(PATCHES) $(STAMP)/source
+	rm -rf $(TREE) $(TREE).tmp $(STAMP)/configured $(STAMP)/flags
+	mkdir -p $(TREE).tmp
+ifneq ($(FFMPEG_SOURCE),)
+	tar -C $(FFMPEG_SOURCE) --exclude=.git -cf - . | tar -C $(TREE).tmp -xf -
+else
+	tar -C $(TREE).tmp --strip-components=1 -xf $(FFMPEG_TARBALL)
+endif
+	for p in $(PATCHES); do patch -d $(TREE).tmp -p1 -s < $$p || exit 1; done
+	mv $(TREE).tmp $(TREE)
+	touch $@
+
+$(TREE)/%: % | $(STAMP)/patched
+	@mkdir -p $(@D)
+	cp $< $@
+
+# Reconfigure only when the flags change, so that editing a source only
+# rebuilds its object.
+$(STAMP)/flags: FORCE | $(STAMP)/patched
+	@echo '$(FFMPEG_FLAGS)' | cmp -s - $@ || echo '$(FFMPEG_FLAGS)' > $@
+
+$(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
+	cd $(TREE) && ./configure $(FFMPEG_FLAGS)
+	touch $@
+
+ffmpeg: $(STAMP)/configured $(addprefix $(TREE)/,$(TREE_FILES))
+	$(MAKE) -C $(TREE) -j$(NPROC) ffmpeg ffprobe
+	@mkdir -p $(BIN)
+	@for p in ffmpeg ffprobe; do cmp -s $(TREE)/$$p $(BIN)/$$p || cp $(TREE)/$$p $(BIN)/$$p; done
+
+FORCE:
+
+# --- tests ---
+
+check: ffmpeg
+	@tests/run-tests $(BUILDDIR) unit fate integration
+
+check-unit check-fate check-integration: ffmpeg
+	@tests/run-tests $(BUILDDIR) $(@:check-%=%)
+
+CHECK_VERSIONS ?= 8.1.2 7.1.5
+check-versions:
+	@for v in $(CHECK_VERSIONS); do \
+	    tarball=$$(tools/fetch-ffmpeg $$v) || exit 1; \
+	    api=$${v%%.*}; [ $$api -ge 8 ] && api=8; \
+	    $(MAKE) --no-print-directory ffmpeg BUILDDIR=build/$$v FFMPEG_VERSION=$$v \
+	        FFMPEG_API=$$api FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= || exit 1; \
+	done
+	@tests/run-tests $(addprefix build/,$(CHECK_VERSIONS)) -- unit fate integration
+
+# --- demo, install, upstream patch ---
+
+demo: ffmpeg
+	@tools/demo $(BUILDDIR) "$(A)" "$(B)"
+
+install: ffmpeg
+	install -d $(DESTDIR)$(PREFIX)/bin
+	install -m 755 $(FFMPEG) $(FFPROBE) $(DESTDIR)$(PREFIX)/bin/
+
+upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
+	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" $(FFMPEG_API)
+
+clean:
+	rm -rf $(BUILDDIR) demo
+
+distclean: clean
+	rm -f config.mak
+
+help:
+	@echo "make                 build $(FFMPEG) and $(FFPROBE) with polaroverture"
+	@echo "make check           unit, FATE and integration tests"
+	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
+	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
+	@echo "make install         install ffmpeg and ffprobe under PREFIX=$(PREFIX)"
+	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"

@@ -1,0 +1,179 @@
+/*
+ * polaroverture: polar threshold masks
+ *
+ * This file is part of FFmpeg.
+ *
+ * FFmpeg is free software; you can redistribute it and/or
+ * modify it under the terms of the GNU Lesser General Public
+ * License as published by the Free Software Foundation; either
+ * version 2.1 of the License, or (at your option) any later version.
+ *
+ * FFmpeg is distributed in the hope that it will be useful,
+ * but WITHOUT ANY WARRANTY; without even the implied warranty of
+ * MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.  See the GNU
+ * Lesser General Public License for more details.
+ *
+ * You should have received a copy of the GNU Lesser General Public
+ * License along with FFmpeg; if not, write to the Free Software
+ * Foundation, Inc., 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA
+ */
+
+#include <math.h>
+#include <string.h>
+
+#include "libavutil/common.h"
+#include "libavutil/error.h"
+#include "libavutil/log.h"
+#include "libavutil/mathematics.h"
+#include "libavutil/mem.h"
+
+#include "polaroverture_mask.h"
+
+const POCurvePreset ff_polaroverture_presets[] = {
+    { "cos",        "cos(theta)"                   },
+    { "sin2",       "sin(2*theta)"                 },
+    { "cos2",       "cos(2*theta)"                 },
+    { "cossin",     "cos(theta)+sin(theta)"        },
+    { "cosec3",     "0.25/sin(3*theta)"            },
+    { "circle",     "1"                            },
+    { "cardioid",   "1+cos(theta)"                 },
+    { "rose3",      "cos(3*theta)"                 },
+    { "rose4",      "cos(2*theta)"                 },
+    { "lemniscate", "sqrt(max(cos(2*theta),0))"    },
+    { NULL }
+};
+
+static const char *const curve_var_names[] = { "theta", "W", "H", NULL };
+
+const char *ff_polaroverture_preset_expr(const char *name)
+{
+    for (const POCurvePreset *p = ff_polaroverture_presets; p->name; p++)
+        if (!strcmp(p->name, name))
+            return p->expr;
+    return NULL;
+}
+
+int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx)
+{
+    const char *preset = ff_polaroverture_preset_expr(curve);
+    int ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
+                            NULL, NULL, NULL, NULL, 0, log_ctx);
+    if (ret < 0)
+        av_log(log_ctx, AV_LOG_ERROR,
+               "Invalid curve '%s': expected a preset (cos, sin2, cos2, cossin, "
+               "cosec3, circle, cardioid, rose3, rose4, lemniscate) or an "
+               "expression in theta, W and H\n", curve);
+    return ret;
+}
+
+void ff_polaroverture_curve_sample(float *absf, AVExpr *expr, double w, double h)
+{
+    double vars[3] = { 0, w, h };
+
+    for (int i = 0; i <= PO_CURVE_STEPS; i++) {
+        vars[0] = -M_PI + i * (2 * M_PI / PO_CURVE_STEPS);
+        absf[i] = fabs(av_expr_eval(expr, vars, NULL));
+    }
+}
+
+double ff_polaroverture_curve_lookup(const float *absf, double theta)
+{
+    double u = (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI));
+    int i = av_clip((int)floor(u), 0, PO_CURVE_STEPS - 1);
+    double frac = av_clipd(u - i, 0, 1);
+    double v0 = absf[i], v1 = absf[i + 1];
+
+    /* Interpolating across a pole or an undefined sample would invent
+     * values; take the nearest sample there instead. */
+    if (!isfinite(v0) || !isfinite(v1))
+        return frac < 0.5 ? v0 : v1;
+    return v0 + (v1 - v0) * frac;
+}
+
+double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
+                                  int x, int y)
+{
+    /* Chroma samples sit where MPEG-2 and H.264 put them by default:
+     * left-sited horizontally, centred vertically. */
+    double dx = (double)x * (1 << pp->log2_sx) - pp->x0;
+    double dy = (y + 0.5) * (1 << pp->log2_sy) - 0.5 - pp->y0;
+    double theta = atan2(dy, dx);
+    double f;
+
+    if (pp->half_angle) {
+        if (theta > M_PI_2)
+            theta -= M_PI;
+        else if (theta < -M_PI_2)
+            theta += M_PI;
+    }
+
+    f = ff_polaroverture_curve_lookup(absf, theta);
+    if (!(f > 0))
+        return INFINITY;
+    if (isinf(f))
+        return 0;
+    return hypot(dx, dy) / (pp->radius * f);
+}
+
+uint16_t ff_polaroverture_code(double t)
+{
+    if (!(t <= 1.0))
+        return PO_CODE_NEVER;
+    if (t <= 0)
+        return 0;
+    return (uint16_t)ceil(t * PO_CODE_ONE);
+}
+
+int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
+{
+    memset(m, 0, sizeof(*m));
+    if (width <= 0 || height <= 0 || (size_t)width > SIZE_MAX / sizeof(*m->codes) / height)
+        return AVERROR(ENOMEM);
+
+    m->width   = width;
+    m->height  = height;
+    m->tiles_x = (width  + PO_TILE_W - 1) / PO_TILE_W;
+    m->tiles_y = (height + PO_TILE_H - 1) / PO_TILE_H;
+    m->codes    = av_malloc_array((size_t)width * height, sizeof(*m->codes));
+    m->tile_min = av_malloc_array((size_t)m->tiles_x * m->tiles_y, sizeof(*m->tile_min));
+    m->tile_max = av_malloc_array((size_t)m->tiles_x * m->tiles_y, sizeof(*m->tile_max));
+    if (!m->codes || !m->tile_min || !m->tile_max) {
+        ff_polaroverture_mask_free(m);
+        return AVERROR(ENOMEM);
+    }
+    return 0;
+}
+
+void ff_polaroverture_mask_free(POMask *m)
+{
+    av_freep(&m->codes);
+    av_freep(&m->tile_min);
+    av_freep(&m->tile_max);
+}
+
+void ff_polaroverture_mask_build(POMask *m, const float *absf,
+                                 const POPolarParams *pp)
+{
+    for (int y = 0; y < m->height; y++) {
+        uint16_t *row = m->codes + (size_t)y * m->width;
+        for (int x = 0; x < m->width; x++)
+            row[x] = ff_polaroverture_code(ff_polaroverture_threshold(absf, pp, x, y));
+    }
+
+    for (int ty = 0; ty < m->tiles_y; ty++) {
+        int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
+        for (int tx = 0; tx < m->tiles_x; tx++) {
+            int x1 = FFMIN((tx + 1) * PO_TILE_W, m->width);
+            unsigned lo = UINT16_MAX, hi = 0;
+            for (int y = ty * PO_TILE_H; y < y1; y++) {
+                const uint16_t *row = m->codes + (size_t)y * m->width;
+                for (int x = tx * PO_TILE_W; x < x1; x++) {
+                    lo = FFMIN(lo, row[x]);
+                    hi = FFMAX(hi, row[x]);
+                }
+            }
+            m->tile_min[ty * m->tiles_x + tx] = lo;
+            m->tile_max[ty * m->tiles_x + tx] = hi;
+        }
+    }
+}

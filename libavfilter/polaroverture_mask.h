@@ -1,0 +1,121 @@
+/*
+ * polaroverture: polar threshold masks
+ *
+ * This file is part of FFmpeg.
+ *
+ * FFmpeg is free software; you can redistribute it and/or
+ * modify it under the terms of the GNU Lesser General Public
+ * License as published by the Free Software Foundation; either
+ * version 2.1 of the License, or (at your option) any later version.
+ *
+ * FFmpeg is distributed in the hope that it will be useful,
+ * but WITHOUT ANY WARRANTY; without even the implied warranty of
+ * MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.  See the GNU
+ * Lesser General Public License for more details.
+ *
+ * You should have received a copy of the GNU Lesser General Public
+ * License along with FFmpeg; if not, write to the Free Software
+ * Foundation, Inc., 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA
+ */
+
+/**
+ * @file
+ * Mask math of the polaroverture filter, free of any filter graph state:
+ * polar coordinates, curve sampling, switching thresholds and their
+ * quantised 16-bit codes.
+ *
+ * A sample at polar position (r, theta) around the centre switches from A to
+ * B at progress T = r / (R * |f(theta)|). T is stored as a code
+ * c = ceil(T * PO_CODE_ONE) so that "T <= p" becomes the integer test
+ * "c <= floor(p * PO_CODE_ONE)", exact whenever p * PO_CODE_ONE is whole.
+ */
+
+#ifndef AVFILTER_POLAROVERTURE_MASK_H
+#define AVFILTER_POLAROVERTURE_MASK_H
+
+#include <stdint.h>
+
+#include "libavutil/eval.h"
+
+/** Samples of |f| over one turn of theta; the table has one more entry. */
+#define PO_CURVE_STEPS  65536
+
+/**
+ * Code of T = 1. 65520 = 2^4 * 3^2 * 5 * 7 * 13, so p = k / n lands exactly
+ * on a code for every n up to 16 and many more (the paper's fr - 1 = 8).
+ */
+#define PO_CODE_ONE     65520
+
+/** Code of samples that never switch before p = 1 (T > 1, |f| = 0, NaN). */
+#define PO_CODE_NEVER   65535
+
+#define PO_NB_CODES     65536
+
+/** Tiles are classified per frame as all A, all B, uniform or mixed. */
+#define PO_TILE_W       64
+#define PO_TILE_H       16
+
+typedef struct POCurvePreset {
+    const char *name;
+    const char *expr;
+} POCurvePreset;
+
+/** Named curves, terminated by an entry with name NULL. */
+extern const POCurvePreset ff_polaroverture_presets[];
+
+/** Where a plane's samples sit and how the polar coordinates are taken. */
+typedef struct POPolarParams {
+    double x0, y0;      ///< centre, luma pixel coordinates (0 = centre of first pixel)
+    double radius;      ///< R = reach * max(W, H)
+    int half_angle;     ///< fold theta into [-pi/2, pi/2] (the paper's plain atan)
+    int log2_sx;        ///< horizontal subsampling of the plane
+    int log2_sy;        ///< vertical subsampling of the plane
+} POPolarParams;
+
+/** Quantised switching thresholds of one plane geometry. */
+typedef struct POMask {
+    int width, height;      ///< samples; codes rows are width apart
+    uint16_t *codes;
+    int tiles_x, tiles_y;
+    uint16_t *tile_min;     ///< smallest code of each tile
+    uint16_t *tile_max;     ///< largest code of each tile
+} POMask;
+
+/**
+ * Find a preset by name.
+ * @return its expression, or NULL if name is not a preset
+ */
+const char *ff_polaroverture_preset_expr(const char *name);
+
+/**
+ * Parse a curve: a preset name or an expression in theta, W and H.
+ * @return 0 or a negative AVERROR code; the error is logged on log_ctx
+ */
+int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx);
+
+/** Sample |f(theta)| over [-pi, pi] into PO_CURVE_STEPS + 1 entries. */
+void ff_polaroverture_curve_sample(float *absf, AVExpr *expr, double w, double h);
+
+/** |f(theta)| interpolated from a sampled table. */
+double ff_polaroverture_curve_lookup(const float *absf, double theta);
+
+/** Switching threshold T of the sample at (x, y) of a plane, in plane units. */
+double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
+                                  int x, int y);
+
+/** Quantise a threshold to a code. */
+uint16_t ff_polaroverture_code(double t);
+
+/**
+ * Allocate a mask of width x height samples.
+ * @return 0 or AVERROR(ENOMEM) (also for sizes whose buffers do not fit)
+ */
+int ff_polaroverture_mask_alloc(POMask *m, int width, int height);
+
+void ff_polaroverture_mask_free(POMask *m);
+
+/** Fill the codes and the per-tile code ranges of an allocated mask. */
+void ff_polaroverture_mask_build(POMask *m, const float *absf,
+                                 const POPolarParams *pp);
+
+#endif /* AVFILTER_POLAROVERTURE_MASK_H */

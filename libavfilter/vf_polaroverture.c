@@ -1,0 +1,793 @@
+/*
+ * polaroverture: the translational overture transition
+ *
+ * This file is part of FFmpeg.
+ *
+ * FFmpeg is free software; you can redistribute it and/or
+ * modify it under the terms of the GNU Lesser General Public
+ * License as published by the Free Software Foundation; either
+ * version 2.1 of the License, or (at your option) any later version.
+ *
+ * FFmpeg is distributed in the hope that it will be useful,
+ * but WITHOUT ANY WARRANTY; without even the implied warranty of
+ * MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.  See the GNU
+ * Lesser General Public License for more details.
+ *
+ * You should have received a copy of the GNU Lesser General Public
+ * License along with FFmpeg; if not, write to the Free Software
+ * Foundation, Inc., 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA
+ */
+
+/**
+ * @file
+ * Transition from the main input to the second one, B growing out of a point
+ * along a polar curve r = p * R * |f(theta)| (M. Nuruzzaman, "Translational
+ * Overture Effect through Polar Equations in Two-Dimensional Digital
+ * Animations"). The per-sample switching thresholds are computed once per
+ * configuration; each frame only turns the progress p into a weight table.
+ */
+
+#include <math.h>
+#include <string.h>
+
+#include "libavutil/avassert.h"
+#include "libavutil/avconfig.h"
+#include "libavutil/common.h"
+#include "libavutil/eval.h"
+#include "libavutil/imgutils.h"
+#include "libavutil/mathematics.h"
+#include "libavutil/mem.h"
+#include "libavutil/opt.h"
+#include "libavutil/pixdesc.h"
+
+#include "avfilter.h"
+#include "filters.h"
+#include "formats.h"
+#include "video.h"
+
+#include "polaroverture.h"
+#include "polaroverture_compat.h"
+#include "polaroverture_mask.h"
+#include "vf_polaroverture_init.h"
+
+enum Phase {
+    PHASE_BEFORE,       ///< main passes through until the transition starts
+    PHASE_TRANSITION,   ///< blended frames
+    PHASE_AFTER,        ///< the second input passes through
+};
+
+typedef struct PolarOvertureContext {
+    const AVClass *class;
+
+    char *curve_str;
+    char *x0_str, *y0_str;
+    int64_t duration;           ///< microseconds
+    int64_t offset;             ///< microseconds
+    double reach;
+
+    AVExpr *curve;
+    float *absf;                ///< |f(theta)| sampled over one turn
+    PolarOvertureDSPContext dsp;
+
+    int nb_planes;
+    int bytes_per_sample;
+    int plane_mask[4];          ///< index into masks[] of each plane
+    int nb_masks;
+    POMask masks[2];            ///< full resolution, subsampled chroma
+    uint16_t *weights;          ///< per frame: code -> weight of B
+    int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
+
+    /* timeline, in the main input's time base unless noted */
+    enum Phase phase;
+    AVRational progress_step;   ///< p per tick of the main time base
+    int64_t start_pts;          ///< transition start, AV_NOPTS_VALUE until known
+    int64_t duration_pts;
+    int64_t pass_from;          ///< second frames at or after this relative time pass
+    int64_t second_first_pts;   ///< second input's time base
+    AVFrame *main_pending;      ///< main frame waiting for its output
+    AVFrame *main_last;         ///< last main frame, held if main ends early
+    AVFrame *second_cur;        ///< second frame paired with the current time
+    int main_eof, second_eof;
+    int64_t main_eof_pts;
+    int64_t second_eof_pts;     ///< second input's time base
+    int64_t last_out_pts;
+} PolarOvertureContext;
+
+#define OFFSET(x) offsetof(PolarOvertureContext, x)
+#define FLAGS (AV_OPT_FLAG_FILTERING_PARAM | AV_OPT_FLAG_VIDEO_PARAM)
+
+static const AVOption polaroverture_options[] = {
+    { "curve", "polar curve f(theta): an expression in theta, W, H, or a preset: "
+               "cos=cos(theta) sin2=sin(2*theta) cos2=cos(2*theta) "
+               "cossin=cos(theta)+sin(theta) cosec3=0.25/sin(3*theta) circle=1 "
+               "cardioid=1+cos(theta) rose3=cos(3*theta) rose4=cos(2*theta) "
+               "lemniscate=sqrt(max(cos(2*theta),0))",
+      OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, FLAGS },
+    { "x0", "start point column, expression in W, H (may lie outside the frame)",
+      OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, FLAGS },
+    { "y0", "start point row, expression in W, H (may lie outside the frame)",
+      OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, FLAGS },
+    { "duration", "length of the transition (> 0)",
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0, INT64_MAX / 2, FLAGS },
+    { "offset", "start of the transition after the main input's first frame",
+      OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, 0, INT64_MAX / 2, FLAGS },
+    { "reach", "curve scale: R = reach * max(W, H)",
+      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, FLAGS },
+    { NULL }
+};
+
+AVFILTER_DEFINE_CLASS(polaroverture);
+
+static int is_supported_format(const AVPixFmtDescriptor *desc)
+{
+    int depth = desc->comp[0].depth;
+    int bytes = (depth + 7) / 8;
+
+    if (desc->flags & (AV_PIX_FMT_FLAG_HWACCEL | AV_PIX_FMT_FLAG_BITSTREAM |
+                       AV_PIX_FMT_FLAG_PAL | AV_PIX_FMT_FLAG_FLOAT |
+                       AV_PIX_FMT_FLAG_BAYER))
+        return 0;
+    if (depth < 8 || depth > 16)
+        return 0;
+    /* the kernels read 16-bit samples in native byte order */
+    if (depth > 8 && !!(desc->flags & AV_PIX_FMT_FLAG_BE) != AV_HAVE_BIGENDIAN)
+        return 0;
+    /* one component per plane, nothing packed or shifted */
+    if (av_pix_fmt_count_planes(av_pix_fmt_desc_get_id(desc)) != desc->nb_components)
+        return 0;
+    for (int i = 0; i < desc->nb_components; i++) {
+        const AVComponentDescriptor *c = &desc->comp[i];
+        if (c->depth != depth || c->step != bytes || c->offset || c->shift)
+            return 0;
+        for (int j = 0; j < i; j++)
+            if (desc->comp[j].plane == c->plane)
+                return 0;
+    }
+    return 1;
+}
+
+static int query_formats(const AVFilterContext *ctx,
+                         AVFilterFormatsConfig **cfg_in,
+                         AVFilterFormatsConfig **cfg_out)
+{
+    AVFilterFormats *formats = NULL;
+    const AVPixFmtDescriptor *desc = NULL;
+    int ret;
+
+    while ((desc = av_pix_fmt_desc_next(desc))) {
+        if (!is_supported_format(desc))
+            continue;
+        if ((ret = ff_add_format(&formats, av_pix_fmt_desc_get_id(desc))) < 0)
+            return ret;
+    }
+    return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
+}
+
+static av_cold int init(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    if (s->duration <= 0) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid duration %"PRId64" us: it must be > 0\n",
+               s->duration);
+        return AVERROR(EINVAL);
+    }
+
+    s->start_pts = AV_NOPTS_VALUE;
+    s->second_first_pts = AV_NOPTS_VALUE;
+    s->last_out_pts = AV_NOPTS_VALUE;
+
+    return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
+}
+
+static av_cold void uninit(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    av_expr_free(s->curve);
+    s->curve = NULL;
+    av_freep(&s->absf);
+    for (int i = 0; i < FF_ARRAY_ELEMS(s->masks); i++) {
+        ff_polaroverture_mask_free(&s->masks[i]);
+        av_freep(&s->tile_weight[i]);
+    }
+    av_freep(&s->weights);
+    av_frame_free(&s->main_pending);
+    av_frame_free(&s->main_last);
+    av_frame_free(&s->second_cur);
+}
+
+static int eval_centre(AVFilterContext *ctx, const char *name, const char *expr,
+                       double w, double h, double *value)
+{
+    static const char *const var_names[] = { "W", "H", NULL };
+    const double vars[] = { w, h };
+    AVExpr *e = NULL;
+    int ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, ctx);
+
+    if (ret < 0) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid %s '%s': expected an expression in W and H\n",
+               name, expr);
+        return ret;
+    }
+    *value = av_expr_eval(e, vars, NULL);
+    av_expr_free(e);
+    if (!isfinite(*value)) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid %s '%s': it evaluates to %s, "
+               "a finite number of pixels is required\n", name, expr,
+               isnan(*value) ? "NaN" : *value > 0 ? "+inf" : "-inf");
+        return AVERROR(EINVAL);
+    }
+    return 0;
+}
+
+static int build_masks(AVFilterContext *ctx, int w, int h,
+                       const AVPixFmtDescriptor *desc)
+{
+    PolarOvertureContext *s = ctx->priv;
+    POPolarParams pp = { .radius = s->reach * FFMAX(w, h) };
+    int subsampled = desc->log2_chroma_w || desc->log2_chroma_h;
+    int ret;
+
+    if ((ret = eval_centre(ctx, "x0", s->x0_str, w, h, &pp.x0)) < 0 ||
+        (ret = eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
+        return ret;
+
+    if (!s->absf && !(s->absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*s->absf))))
+        return AVERROR(ENOMEM);
+    ff_polaroverture_curve_sample(s->absf, s->curve, w, h);
+
+    s->nb_masks = 1 + (subsampled && s->nb_planes > 2);
+    for (int i = 0; i < s->nb_masks; i++) {
+        POMask *m = &s->masks[i];
+        int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
+        int mh = i ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
+
+        pp.log2_sx = i ? desc->log2_chroma_w : 0;
+        pp.log2_sy = i ? desc->log2_chroma_h : 0;
+        ff_polaroverture_mask_free(m);
+        av_freep(&s->tile_weight[i]);
+        if ((ret = ff_polaroverture_mask_alloc(m, mw, mh)) < 0 ||
+            !(s->tile_weight[i] = av_malloc_array((size_t)m->tiles_x * m->tiles_y,
+                                                  sizeof(*s->tile_weight[i])))) {
+            av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n",
+                   mw, mh);
+            return AVERROR(ENOMEM);
+        }
+        ff_polaroverture_mask_build(m, s->absf, &pp);
+    }
+    for (int p = 0; p < s->nb_planes; p++)
+        s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
+    return 0;
+}
+
+static int config_output(AVFilterLink *outlink)
+{
+    AVFilterContext *ctx = outlink->src;
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *mainlink = ctx->inputs[0];
+    AVFilterLink *secondlink = ctx->inputs[1];
+    const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(mainlink->format);
+    AVRational duration_q;
+    int ret;
+
+    if (mainlink->w != secondlink->w || mainlink->h != secondlink->h) {
+        av_log(ctx, AV_LOG_ERROR, "The main input is %dx%d but the second input is "
+               "%dx%d: both must have the same size (insert a scale filter)\n",
+               mainlink->w, mainlink->h, secondlink->w, secondlink->h);
+        return AVERROR(EINVAL);
+    }
+
+    outlink->w = mainlink->w;
+    outlink->h = mainlink->h;
+    outlink->time_base = mainlink->time_base;
+    outlink->sample_aspect_ratio = mainlink->sample_aspect_ratio;
+    ff_filter_link(outlink)->frame_rate = ff_filter_link(mainlink)->frame_rate;
+
+    s->nb_planes = av_pix_fmt_count_planes(outlink->format);
+    s->bytes_per_sample = desc->comp[0].depth > 8 ? 2 : 1;
+    ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
+
+    if ((ret = build_masks(ctx, outlink->w, outlink->h, desc)) < 0)
+        return ret;
+    if (!s->weights && !(s->weights = av_malloc_array(PO_NB_CODES, sizeof(*s->weights))))
+        return AVERROR(ENOMEM);
+
+    /* p advances by time_base / duration per tick; kept as a fraction so
+     * that p = k / n is exact, as the paper's frames need */
+    av_reduce(&duration_q.num, &duration_q.den, s->duration, AV_TIME_BASE, INT_MAX);
+    s->progress_step = av_div_q(outlink->time_base, duration_q);
+    s->duration_pts  = av_rescale_q(s->duration, AV_TIME_BASE_Q, outlink->time_base);
+    s->pass_from     = s->duration_pts;
+    return 0;
+}
+
+/** Fill the per-frame weight table and tile classes for time t of the transition. */
+static void set_progress(PolarOvertureContext *s, int64_t t)
+{
+    int64_t code;
+    unsigned cut;
+
+    if (t <= 0)
+        code = -1;
+    else if (t >= s->duration_pts)
+        code = PO_CODE_NEVER;
+    else
+        code = av_rescale_rnd(t, (int64_t)s->progress_step.num * PO_CODE_ONE,
+                              s->progress_step.den, AV_ROUND_DOWN);
+    /* B where code <= floor(p * PO_CODE_ONE); all A at p <= 0, all B at p >= 1 */
+    cut = av_clip64(code + 1, 0, PO_NB_CODES);
+    for (unsigned c = 0; c < cut; c++)
+        s->weights[c] = PO_WEIGHT_ONE;
+    for (unsigned c = cut; c < PO_NB_CODES; c++)
+        s->weights[c] = 0;
+
+    /* weights are monotonic in the code, so a tile whose extreme codes get
+     * the same weight is uniform */
+    for (int i = 0; i < s->nb_masks; i++) {
+        const POMask *m = &s->masks[i];
+        for (int k = 0; k < m->tiles_x * m->tiles_y; k++) {
+            unsigned lo = s->weights[m->tile_min[k]];
+            unsigned hi = s->weights[m->tile_max[k]];
+            s->tile_weight[i][k] = lo == hi ? (int32_t)lo : -1;
+        }
+    }
+}
+
+typedef struct ThreadData {
+    AVFrame *out;
+    const AVFrame *a, *b;
+} ThreadData;
+
+static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+{
+    PolarOvertureContext *s = ctx->priv;
+    const ThreadData *td = arg;
+    const int bps = s->bytes_per_sample;
+
+    for (int p = 0; p < s->nb_planes; p++) {
+        const POMask *m = &s->masks[s->plane_mask[p]];
+        const int32_t *tile_weight = s->tile_weight[s->plane_mask[p]];
+        int y_start = ff_slice_pos(m->height, jobnr, nb_jobs);
+        int y_end   = ff_slice_pos(m->height, jobnr + 1, nb_jobs);
+
+        for (int y = y_start; y < y_end; y++) {
+            uint8_t *dst = td->out->data[p] + y * td->out->linesize[p];
+            const uint8_t *a = td->a->data[p] + y * td->a->linesize[p];
+            const uint8_t *b = td->b->data[p] + y * td->b->linesize[p];
+            const uint16_t *codes = m->codes + (size_t)y * m->width;
+            const int32_t *row_weight = tile_weight + (y / PO_TILE_H) * m->tiles_x;
+
+            /* runs of tiles of one class: copies, uniform blends, or per sample */
+            for (int tx = 0; tx < m->tiles_x;) {
+                int32_t w = row_weight[tx];
+                int end = tx + 1, x0, n;
+
+                while (end < m->tiles_x && row_weight[end] == w)
+                    end++;
+                x0 = tx * PO_TILE_W;
+                n  = FFMIN(end * PO_TILE_W, m->width) - x0;
+                if (w == 0)
+                    memcpy(dst + x0 * bps, a + x0 * bps, n * bps);
+                else if (w == PO_WEIGHT_ONE)
+                    memcpy(dst + x0 * bps, b + x0 * bps, n * bps);
+                else if (w < 0)
+                    s->dsp.blend_codes(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
+                                       codes + x0, s->weights, n);
+                else
+                    s->dsp.blend_uniform(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
+                                         w, n);
+                tx = end;
+            }
+        }
+    }
+    return 0;
+}
+
+static int check_frame_size(AVFilterContext *ctx, const AVFrame *f, const char *input)
+{
+    AVFilterLink *outlink = ctx->outputs[0];
+
+    if (f->width != outlink->w || f->height != outlink->h) {
+        av_log(ctx, AV_LOG_ERROR, "The %s input changed size from %dx%d to %dx%d "
+               "mid-stream; insert a scale filter to keep it constant\n",
+               input, outlink->w, outlink->h, f->width, f->height);
+        return AVERROR(EINVAL);
+    }
+    return 0;
+}
+
+/** Output a blend of a and b at time t of the transition, stamped pts. */
+static int output_blend(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b,
+                        int64_t t, int64_t pts, int64_t duration)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *outlink = ctx->outputs[0];
+    ThreadData td;
+    AVFrame *out;
+    int ret;
+
+    if ((ret = check_frame_size(ctx, a, "main")) < 0 ||
+        (ret = check_frame_size(ctx, b, "second")) < 0)
+        return ret;
+
+    out = ff_get_video_buffer(outlink, outlink->w, outlink->h);
+    if (!out)
+        return AVERROR(ENOMEM);
+    if ((ret = av_frame_copy_props(out, a)) < 0) {
+        av_frame_free(&out);
+        return ret;
+    }
+    out->pts = pts;
+    out->duration = duration;
+
+    set_progress(s, t);
+    td = (ThreadData){ .out = out, .a = a, .b = b };
+    ff_filter_execute(ctx, blend_slice, &td, NULL,
+                      FFMIN(outlink->h, ff_filter_get_nb_threads(ctx)));
+
+    s->last_out_pts = pts;
+    return ff_filter_frame(outlink, out);
+}
+
+/** Time of a second-input frame since that input's first frame, main time base. */
+static int64_t second_time(AVFilterContext *ctx, int64_t pts)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    return av_rescale_q(pts - s->second_first_pts, ctx->inputs[1]->time_base,
+                        ctx->outputs[0]->time_base);
+}
+
+/**
+ * Make second_cur the last second frame at or before relative time t.
+ * @return 1 when it is known, 0 when more input is needed (requested),
+ *         AVERROR_EOF if the second input ended without any frame
+ */
+static int sync_second(AVFilterContext *ctx, int64_t t)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    int status, ret;
+    int64_t pts;
+
+    for (;;) {
+        AVFrame *next;
+
+        if (s->second_cur && second_time(ctx, s->second_cur->pts) == t)
+            return 1;
+        next = ff_inlink_queued_frames(secondlink) ?
+               ff_inlink_peek_frame(secondlink, 0) : NULL;
+        if (next) {
+            if (next->pts == AV_NOPTS_VALUE) {
+                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
+                return AVERROR(EINVAL);
+            }
+            if (s->second_first_pts == AV_NOPTS_VALUE)
+                s->second_first_pts = next->pts;
+            if (s->second_cur && second_time(ctx, next->pts) > t)
+                return 1;
+            av_frame_free(&s->second_cur);
+            if ((ret = ff_inlink_consume_frame(secondlink, &s->second_cur)) < 0)
+                return ret;
+            continue;
+        }
+        if (!s->second_eof && ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
+            s->second_eof = 1;
+            s->second_eof_pts = pts;
+        }
+        if (s->second_eof)
+            return s->second_cur ? 1 : AVERROR_EOF;
+        ff_inlink_request_frame(secondlink);
+        return 0;
+    }
+}
+
+static int64_t end_pts(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    int64_t end = s->start_pts + s->pass_from;
+
+    if (s->second_first_pts != AV_NOPTS_VALUE)
+        end = FFMAX(end, s->start_pts + second_time(ctx, s->second_eof_pts));
+    return end;
+}
+
+static int pass_second(AVFilterContext *ctx, AVFrame *frame)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    AVFilterLink *outlink = ctx->outputs[0];
+    int64_t t = second_time(ctx, frame->pts);
+    int ret;
+
+    if (t < s->pass_from) {
+        av_frame_free(&frame);
+        return 0;
+    }
+    if ((ret = check_frame_size(ctx, frame, "second")) < 0) {
+        av_frame_free(&frame);
+        return ret;
+    }
+    frame->pts = s->start_pts + t;
+    frame->duration = av_rescale_q(frame->duration, secondlink->time_base,
+                                   outlink->time_base);
+    s->last_out_pts = frame->pts;
+    return ff_filter_frame(outlink, frame);
+}
+
+static int activate_after(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    AVFilterLink *outlink = ctx->outputs[0];
+    AVFrame *frame;
+    int ret, status;
+    int64_t pts;
+
+    if (s->second_cur) {
+        frame = s->second_cur;
+        s->second_cur = NULL;
+        if ((ret = pass_second(ctx, frame)) < 0)
+            return ret;
+        ff_filter_set_ready(ctx, 100);
+        return 0;
+    }
+
+    if (!s->second_eof) {
+        ret = ff_inlink_consume_frame(secondlink, &frame);
+        if (ret < 0)
+            return ret;
+        if (ret > 0) {
+            if (frame->pts == AV_NOPTS_VALUE) {
+                av_frame_free(&frame);
+                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
+                return AVERROR(EINVAL);
+            }
+            if (s->second_first_pts == AV_NOPTS_VALUE)
+                s->second_first_pts = frame->pts;
+            if ((ret = pass_second(ctx, frame)) < 0)
+                return ret;
+            ff_filter_set_ready(ctx, 100);
+            return 0;
+        }
+        if (ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
+            s->second_eof = 1;
+            s->second_eof_pts = pts;
+        }
+    }
+    if (s->second_eof) {
+        ff_outlink_set_status(outlink, AVERROR_EOF, end_pts(ctx));
+        return 0;
+    }
+    FF_FILTER_FORWARD_WANTED(outlink, secondlink);
+    return FFERROR_NOT_READY;
+}
+
+static int enter_after(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    s->phase = PHASE_AFTER;
+    av_frame_free(&s->main_pending);
+    av_frame_free(&s->main_last);
+    ff_inlink_set_status(ctx->inputs[0], AVERROR_EOF);
+    ff_filter_set_ready(ctx, 100);
+    return 0;
+}
+
+/**
+ * Take the next frame of the second input into second_cur.
+ * @return 1 if one was taken, 0 if one was requested, AVERROR_EOF at its end
+ */
+static int next_second(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    AVFrame *frame;
+    int ret, status;
+    int64_t pts;
+
+    if (!s->second_eof) {
+        ret = ff_inlink_consume_frame(secondlink, &frame);
+        if (ret < 0)
+            return ret;
+        if (ret > 0) {
+            if (frame->pts == AV_NOPTS_VALUE) {
+                av_frame_free(&frame);
+                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
+                return AVERROR(EINVAL);
+            }
+            if (s->second_first_pts == AV_NOPTS_VALUE)
+                s->second_first_pts = frame->pts;
+            av_frame_free(&s->second_cur);
+            s->second_cur = frame;
+            return 1;
+        }
+        if (ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
+            s->second_eof = 1;
+            s->second_eof_pts = pts;
+        }
+    }
+    if (s->second_eof)
+        return AVERROR_EOF;
+    ff_inlink_request_frame(secondlink);
+    return 0;
+}
+
+/** Time step of held frames once both inputs have ended. */
+static int64_t hold_step(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *outlink = ctx->outputs[0];
+    AVRational rate = ff_filter_link(outlink)->frame_rate;
+
+    if (s->main_last->duration > 0)
+        return s->main_last->duration;
+    if (rate.num > 0 && rate.den > 0)
+        return FFMAX(1, av_rescale_q(1, av_inv_q(rate), outlink->time_base));
+    return FFMAX(1, s->duration_pts / 25);
+}
+
+/** The main input has ended: the second input's frames drive the transition. */
+static int activate_main_ended(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    AVFilterLink *outlink = ctx->outputs[0];
+    int64_t t, duration;
+    int ret;
+
+    if (!s->main_last) {
+        /* no main frame at all: the output is the second input */
+        ret = next_second(ctx);
+        if (ret == AVERROR_EOF) {
+            ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
+            return 0;
+        }
+        if (ret <= 0)
+            return ret;
+        s->pass_from = 0;
+        s->start_pts = av_rescale_q(s->second_first_pts, secondlink->time_base,
+                                    outlink->time_base);
+        return enter_after(ctx);
+    }
+
+    /* a main input shorter than the offset starts the transition at its end */
+    if (s->start_pts == AV_NOPTS_VALUE || s->start_pts > s->main_eof_pts)
+        s->start_pts = s->main_eof_pts;
+
+    if (s->second_cur && s->start_pts + second_time(ctx, s->second_cur->pts) > s->last_out_pts) {
+        t = second_time(ctx, s->second_cur->pts);
+        duration = av_rescale_q(s->second_cur->duration, secondlink->time_base,
+                                outlink->time_base);
+    } else {
+        ret = next_second(ctx);
+        if (ret == 1) {
+            ff_filter_set_ready(ctx, 100);
+            return 0;
+        }
+        if (ret != AVERROR_EOF)
+            return ret;
+        if (!s->second_cur) {
+            av_log(ctx, AV_LOG_WARNING, "The second input ended without any frame\n");
+            ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
+            return 0;
+        }
+        /* both inputs have ended: hold both last frames to finish */
+        duration = hold_step(ctx);
+        t = s->last_out_pts - s->start_pts + duration;
+    }
+
+    if (t >= s->duration_pts)
+        return enter_after(ctx);
+    ret = output_blend(ctx, s->main_last, s->second_cur, t, s->start_pts + t, duration);
+    ff_filter_set_ready(ctx, 100);
+    return ret;
+}
+
+static int activate(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *mainlink = ctx->inputs[0];
+    AVFilterLink *outlink = ctx->outputs[0];
+    AVFrame *frame;
+    int64_t t, pts;
+    int ret, status;
+
+    FF_FILTER_FORWARD_STATUS_BACK_ALL(outlink, ctx);
+
+    if (s->phase == PHASE_AFTER)
+        return activate_after(ctx);
+
+    if (!s->main_pending && !s->main_eof) {
+        ret = ff_inlink_consume_frame(mainlink, &s->main_pending);
+        if (ret < 0)
+            return ret;
+        if (!ret && ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
+            s->main_eof = 1;
+            s->main_eof_pts = pts;
+        }
+    }
+
+    if (s->main_pending) {
+        frame = s->main_pending;
+        if (frame->pts == AV_NOPTS_VALUE) {
+            av_log(ctx, AV_LOG_ERROR, "The main input has a frame without timestamp\n");
+            return AVERROR(EINVAL);
+        }
+        if (s->start_pts == AV_NOPTS_VALUE)
+            s->start_pts = frame->pts + av_rescale_q(s->offset, AV_TIME_BASE_Q,
+                                                     outlink->time_base);
+
+        if (frame->pts < s->start_pts) {
+            av_frame_free(&s->main_last);
+            if (!(s->main_last = av_frame_clone(frame)))
+                return AVERROR(ENOMEM);
+            s->main_pending = NULL;
+            s->last_out_pts = frame->pts;
+            ff_filter_set_ready(ctx, 100);
+            return ff_filter_frame(outlink, frame);
+        }
+
+        s->phase = PHASE_TRANSITION;
+        t = frame->pts - s->start_pts;
+        if (t >= s->duration_pts)
+            return enter_after(ctx);
+
+        ret = sync_second(ctx, t);
+        if (ret == AVERROR_EOF) {
+            av_log(ctx, AV_LOG_WARNING, "The second input ended without any frame\n");
+            ff_outlink_set_status(outlink, AVERROR_EOF, frame->pts);
+            return 0;
+        }
+        if (ret <= 0)
+            return ret;
+
+        ret = output_blend(ctx, frame, s->second_cur, t, frame->pts, frame->duration);
+        av_frame_free(&s->main_last);
+        s->main_last = frame;
+        s->main_pending = NULL;
+        ff_filter_set_ready(ctx, 100);
+        return ret;
+    }
+
+    if (s->main_eof)
+        return activate_main_ended(ctx);
+
+    FF_FILTER_FORWARD_WANTED(outlink, mainlink);
+    return FFERROR_NOT_READY;
+}
+
+static const AVFilterPad polaroverture_inputs[] = {
+    {
+        .name = "main",
+        .type = AVMEDIA_TYPE_VIDEO,
+    },
+    {
+        .name = "second",
+        .type = AVMEDIA_TYPE_VIDEO,
+    },
+};
+
+static const AVFilterPad polaroverture_outputs[] = {
+    {
+        .name         = "default",
+        .type         = AVMEDIA_TYPE_VIDEO,
+        .config_props = config_output,
+    },
+};
+
+const PO_FILTER ff_vf_polaroverture = {
+    PO_PUBLIC(name)        = "polaroverture",
+    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Transition between two videos along a polar curve."),
+    PO_PUBLIC(priv_class)  = &polaroverture_class,
+    PO_PUBLIC(flags)       = AVFILTER_FLAG_SLICE_THREADS,
+    .priv_size             = sizeof(PolarOvertureContext),
+    .init                  = init,
+    .uninit                = uninit,
+    .activate              = activate,
+    FILTER_INPUTS(polaroverture_inputs),
+    FILTER_OUTPUTS(polaroverture_outputs),
+    FILTER_QUERY_FUNC2(query_formats),
+};

@@ -1,0 +1,17 @@
+# Slice threading: the output does not depend on the number of threads.
+. "$TOP/tests/integration/lib.sh"
+
+md5_of() {
+    ff -filter_threads "$1" -filter_complex "$2" -bitexact -f framemd5 - | grep -v '^#'
+}
+
+for fmt in yuv420p yuv422p10 yuva444p16 gbrap gray; do
+    g="testsrc2=s=643x361:r=25:d=0.6,format=rgb24,format=$fmt[a];smptehdbars=s=643x361:r=25:d=0.6,format=$fmt[b];[a][b]polaroverture=curve=rose3:x0=W/3:duration=0.5"
+    one=$(md5_of 1 "$g")
+    four=$(md5_of 4 "$g")
+    if [ -n "$one" ] && [ "$one" = "$four" ]; then
+        ok "$fmt: 1 and 4 threads give identical frames"
+    else
+        notok "$fmt: 1 and 4 threads give identical frames"
+    fi
+done

@@ -1,0 +1,65 @@
+# The timeline: main before the transition, blended frames, then the second
+# input with continuing timestamps; early ends of either input.
+. "$TOP/tests/integration/lib.sh"
+
+S=64x48
+MAIN="testsrc2=s=$S:r=25"
+SECOND="smptehdbars=s=$S:r=25"
+
+# reference crcs of each input alone
+crc_of "$MAIN:d=2" > "$WORK/main.crc"
+crc_of "$SECOND:d=2" > "$WORK/second.crc"
+
+run() { crc_of "$1" > "$WORK/out.crc"; }
+pts_list() { awk '{ printf "%s ", $1 }' "$WORK/out.crc"; }
+seq_list() { seq "$1" "$2" | tr '\n' ' '; }
+crc_at() { sed -n "$(($2 + 1))p" "$1" | cut -d' ' -f2; }   # FILE INDEX (0-based)
+frames() { wc -l < "$WORK/out.crc" | tr -d ' '; }
+
+# offset 0.48 s = 12 frames, duration 0.4 s = 10 frames
+run "$MAIN:d=2[a];$SECOND:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "62 frames: 12 main, 10 blended, 40 second" "$(frames)" 62
+check_eq "timestamps 0..61, one per frame" "$(pts_list)" "$(seq_list 0 61)"
+ok_main=1; for i in $(seq 0 11); do [ "$(crc_at "$WORK/out.crc" $i)" = "$(crc_at "$WORK/main.crc" $i)" ] || ok_main=0; done
+check_eq "frames 0..11 are main's, unchanged" $ok_main 1
+check_eq "frame 12 (p = 0) is main's frame 12" "$(crc_at "$WORK/out.crc" 12)" "$(crc_at "$WORK/main.crc" 12)"
+mixed=1; for i in $(seq 13 21); do
+    c=$(crc_at "$WORK/out.crc" $i)
+    { [ "$c" = "$(crc_at "$WORK/main.crc" $i)" ] || [ "$c" = "$(crc_at "$WORK/second.crc" $((i - 12)))" ]; } && mixed=0
+done
+check_eq "frames 13..21 are mixes of both" $mixed 1
+ok_second=1; for i in $(seq 22 61); do [ "$(crc_at "$WORK/out.crc" $i)" = "$(crc_at "$WORK/second.crc" $((i - 12)))" ] || ok_second=0; done
+check_eq "frames 22..61 are second's frames 10..49" $ok_second 1
+cp "$WORK/out.crc" "$WORK/base.crc"
+
+# the second input's own start time does not matter
+run "$MAIN:d=2[a];$SECOND:d=2,setpts=PTS+100[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "second input starting at pts 100: same output" "$(cat "$WORK/out.crc")" "$(cat "$WORK/base.crc")"
+
+# the offset counts from main's first timestamp
+run "$MAIN:d=2,setpts=PTS+50[a];$SECOND:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "main starting at pts 50: timestamps 50..111" "$(pts_list)" "$(seq_list 50 111)"
+
+# main shorter than the offset: the transition starts at its end
+run "$MAIN:d=0.4[a];$SECOND:d=2[b];[a][b]polaroverture=offset=1:duration=0.4"
+check_eq "main ends before the offset: 10 + 10 + 40 frames" "$(frames)" 60
+check_eq "main ends before the offset: timestamps 0..59" "$(pts_list)" "$(seq_list 0 59)"
+check_eq "main ends before the offset: frame 10 shows main's last frame" \
+    "$(crc_at "$WORK/out.crc" 10)" "$(crc_at "$WORK/main.crc" 9)"
+
+# main ends during the transition: its last frame is held
+run "$MAIN:d=0.6[a];$SECOND:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "main ends mid-transition: 62 frames" "$(frames)" 62
+check_eq "main ends mid-transition: timestamps 0..61" "$(pts_list)" "$(seq_list 0 61)"
+check_eq "main ends mid-transition: second passes after" \
+    "$(crc_at "$WORK/out.crc" 61)" "$(crc_at "$WORK/second.crc" 49)"
+
+# second ends during the transition: held until the end, then the output ends
+run "$MAIN:d=2[a];$SECOND:d=0.2[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "second ends mid-transition: 22 frames" "$(frames)" 22
+check_eq "second ends mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_list 0 21)"
+
+# both end during the transition: both held, the transition completes
+run "$MAIN:d=0.56[a];$SECOND:d=0.08[b];[a][b]polaroverture=offset=0.48:duration=0.4"
+check_eq "both end mid-transition: 22 frames" "$(frames)" 22
+check_eq "both end mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_list 0 21)"

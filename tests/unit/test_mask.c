@@ -1,0 +1,269 @@
+/*
+ * Unit tests of the polaroverture mask math (polaroverture_mask.c).
+ */
+
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "libavutil/eval.h"
+#include "libavutil/mem.h"
+#include "libavfilter/polaroverture_mask.h"
+
+static float *sample(const char *curve, double w, double h)
+{
+    AVExpr *e = NULL;
+    float *absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*absf));
+
+    ck_assert_ptr_nonnull(absf);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL), 0);
+    ff_polaroverture_curve_sample(absf, e, w, h);
+    av_expr_free(e);
+    return absf;
+}
+
+/* T = r / (R |f(theta)|) at pixel (x, y) for a centre and the analytic f */
+static double expected_t(double fabs_theta, double x0, double y0, double radius,
+                         int x, int y)
+{
+    return hypot(x - x0, y - y0) / (radius * fabs_theta);
+}
+
+typedef struct PresetCase {
+    const char *name;
+    double (*f)(double theta);
+} PresetCase;
+
+static double f_cos(double t)        { return cos(t); }
+static double f_sin2(double t)       { return sin(2 * t); }
+static double f_cos2(double t)       { return cos(2 * t); }
+static double f_cossin(double t)     { return cos(t) + sin(t); }
+static double f_cosec3(double t)     { return 0.25 / sin(3 * t); }
+static double f_circle(double t)     { return 1; }
+static double f_cardioid(double t)   { return 1 + cos(t); }
+static double f_rose3(double t)      { return cos(3 * t); }
+static double f_lemniscate(double t) { return sqrt(fmax(cos(2 * t), 0)); }
+
+static const PresetCase presets[] = {
+    { "cos", f_cos }, { "sin2", f_sin2 }, { "cos2", f_cos2 },
+    { "cossin", f_cossin }, { "cosec3", f_cosec3 }, { "circle", f_circle },
+    { "cardioid", f_cardioid }, { "rose3", f_rose3 }, { "rose4", f_cos2 },
+    { "lemniscate", f_lemniscate },
+};
+
+/* pixels around the centre at assorted angles, none on a zero or pole */
+static const int points[][2] = {
+    { 13, 4 }, { 3, 11 }, { -7, 5 }, { -9, -2 }, { 2, -15 }, { 17, -6 },
+};
+
+START_TEST(test_preset_thresholds)
+{
+    const PresetCase *pc = &presets[_i];
+    POPolarParams pp = { .x0 = 40, .y0 = 30, .radius = 80 };
+    float *absf = sample(pc->name, 80, 60);
+
+    for (int k = 0; k < (int)(sizeof(points) / sizeof(points[0])); k++) {
+        int x = 40 + points[k][0], y = 30 + points[k][1];
+        double theta = atan2(points[k][1], points[k][0]);
+        double f = fabs(pc->f(theta));
+        double got = ff_polaroverture_threshold(absf, &pp, x, y);
+
+        if (!(f > 0)) {
+            ck_assert_msg(isinf(got), "%s at (%d,%d): T=%g, expected inf", pc->name, x, y, got);
+            continue;
+        }
+        ck_assert_msg(fabs(got - expected_t(f, pp.x0, pp.y0, pp.radius, x, y)) <=
+                      1e-6 * expected_t(f, pp.x0, pp.y0, pp.radius, x, y),
+                      "%s at (%d,%d): T=%.9g, expected %.9g", pc->name, x, y, got,
+                      expected_t(f, pp.x0, pp.y0, pp.radius, x, y));
+    }
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_exact_axis_values)
+{
+    /* on the +x axis cos is 1 and cardioid 2; straight down (theta = pi/2)
+     * cos is 0: that ray never switches before p = 1 */
+    POPolarParams pp = { .x0 = 10, .y0 = 10, .radius = 100 };
+    float *absf = sample("cos", 20, 20);
+    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, 15, 10), 0.05, 1e-12);
+    ck_assert_uint_eq(ff_polaroverture_code(ff_polaroverture_threshold(absf, &pp, 10, 17)),
+                      PO_CODE_NEVER);
+    av_free(absf);
+
+    absf = sample("cardioid", 20, 20);
+    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, 18, 10), 0.04, 1e-12);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_chroma_positions_420)
+{
+    /* 4:2:0 chroma sample (i, j) sits at luma (2i, 2j + 0.5) */
+    POPolarParams pp = { .x0 = 7.25, .y0 = 3.5, .radius = 50, .log2_sx = 1, .log2_sy = 1 };
+    float *absf = sample("circle", 16, 16);
+
+    for (int j = 0; j < 8; j++)
+        for (int i = 0; i < 8; i++)
+            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, i, j),
+                                    hypot(2 * i - 7.25, 2 * j + 0.5 - 3.5) / 50, 1e-12);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_chroma_positions_422)
+{
+    /* 4:2:2 chroma sample (i, j) sits at luma (2i, j) */
+    POPolarParams pp = { .x0 = 5, .y0 = 2.5, .radius = 40, .log2_sx = 1 };
+    float *absf = sample("circle", 16, 16);
+
+    for (int j = 0; j < 8; j++)
+        for (int i = 0; i < 8; i++)
+            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, i, j),
+                                    hypot(2 * i - 5, j - 2.5) / 40, 1e-12);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_centre_off_frame)
+{
+    /* centre left of and above the frame: every T is positive and grows
+     * away from the centre along the row */
+    POPolarParams pp = { .x0 = -30, .y0 = -12.5, .radius = 64 };
+    float *absf = sample("circle", 64, 48);
+    POMask m;
+
+    ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 64, 48), 0);
+    ff_polaroverture_mask_build(&m, absf, &pp);
+    for (int y = 0; y < 48; y++) {
+        const uint16_t *row = m.codes + y * 64;
+        ck_assert_uint_gt(row[0], 0);
+        for (int x = 1; x < 64; x++)
+            ck_assert_uint_ge(row[x], row[x - 1]);
+    }
+    /* the far corner is at r = hypot(93, 59.5) > 64: never before p = 1 */
+    ck_assert_uint_eq(m.codes[47 * 64 + 63], PO_CODE_NEVER);
+    ff_polaroverture_mask_free(&m);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_nonfinite_curves)
+{
+    POPolarParams pp = { .x0 = 4, .y0 = 4, .radius = 8 };
+    float *absf;
+
+    /* 0/0 is NaN everywhere: nothing switches */
+    absf = sample("0/0", 8, 8);
+    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 1, 2)));
+    ck_assert_uint_eq(ff_polaroverture_code(ff_polaroverture_threshold(absf, &pp, 1, 2)),
+                      PO_CODE_NEVER);
+    av_free(absf);
+
+    /* 1/0 is infinite everywhere: everything switches at once */
+    absf = sample("1/0", 8, 8);
+    ck_assert_double_eq(ff_polaroverture_threshold(absf, &pp, 1, 2), 0);
+    av_free(absf);
+
+    /* sqrt of a negative number is NaN; zero is zero */
+    absf = sample("sqrt(-1-theta*theta)", 8, 8);
+    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 7, 1)));
+    av_free(absf);
+    absf = sample("0", 8, 8);
+    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 7, 1)));
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_codes)
+{
+    ck_assert_uint_eq(ff_polaroverture_code(0), 0);
+    ck_assert_uint_eq(ff_polaroverture_code(-1), 0);
+    ck_assert_uint_eq(ff_polaroverture_code(1), PO_CODE_ONE);
+    ck_assert_uint_eq(ff_polaroverture_code(1.0000001), PO_CODE_NEVER);
+    ck_assert_uint_eq(ff_polaroverture_code(NAN), PO_CODE_NEVER);
+    ck_assert_uint_eq(ff_polaroverture_code(INFINITY), PO_CODE_NEVER);
+    /* the paper's p = k/8 are whole codes, so T = k/8 switches exactly at k/8 */
+    for (int k = 1; k < 8; k++)
+        ck_assert_uint_eq(ff_polaroverture_code(k / 8.0), k * (PO_CODE_ONE / 8));
+    ck_assert_uint_eq(ff_polaroverture_code(1e-9), 1);
+}
+END_TEST
+
+START_TEST(test_tiles)
+{
+    POPolarParams pp = { .x0 = 50.5, .y0 = 20, .radius = 100 };
+    float *absf = sample("rose3", 150, 37);
+    POMask m;
+
+    ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 150, 37), 0);
+    ck_assert_int_eq(m.tiles_x, 3);
+    ck_assert_int_eq(m.tiles_y, 3);
+    ff_polaroverture_mask_build(&m, absf, &pp);
+    for (int ty = 0; ty < m.tiles_y; ty++)
+        for (int tx = 0; tx < m.tiles_x; tx++) {
+            unsigned lo = 65535, hi = 0;
+            for (int y = ty * PO_TILE_H; y < 37 && y < (ty + 1) * PO_TILE_H; y++)
+                for (int x = tx * PO_TILE_W; x < 150 && x < (tx + 1) * PO_TILE_W; x++) {
+                    unsigned c = m.codes[y * 150 + x];
+                    lo = c < lo ? c : lo;
+                    hi = c > hi ? c : hi;
+                }
+            ck_assert_uint_eq(m.tile_min[ty * m.tiles_x + tx], lo);
+            ck_assert_uint_eq(m.tile_max[ty * m.tiles_x + tx], hi);
+        }
+    ff_polaroverture_mask_free(&m);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_parse_errors)
+{
+    AVExpr *e = NULL;
+
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "cos(", NULL), 0);
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "foo*theta", NULL), 0);
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "notapreset", NULL), 0);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "W/H*cos(theta)+PI", NULL), 0);
+    av_expr_free(e);
+    ck_assert_str_eq(ff_polaroverture_preset_expr("cosec3"), "0.25/sin(3*theta)");
+    ck_assert_ptr_null(ff_polaroverture_preset_expr("cosec"));
+}
+END_TEST
+
+START_TEST(test_alloc_limits)
+{
+    POMask m;
+
+    ck_assert_int_lt(ff_polaroverture_mask_alloc(&m, 0, 10), 0);
+    ck_assert_int_lt(ff_polaroverture_mask_alloc(&m, 1 << 30, 1 << 30), 0);
+    ck_assert_ptr_null(m.codes);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("polaroverture_mask");
+    TCase *tc = tcase_create("mask");
+    SRunner *sr;
+    int failed;
+
+    tcase_add_loop_test(tc, test_preset_thresholds, 0, sizeof(presets) / sizeof(presets[0]));
+    tcase_add_test(tc, test_exact_axis_values);
+    tcase_add_test(tc, test_chroma_positions_420);
+    tcase_add_test(tc, test_chroma_positions_422);
+    tcase_add_test(tc, test_centre_off_frame);
+    tcase_add_test(tc, test_nonfinite_curves);
+    tcase_add_test(tc, test_codes);
+    tcase_add_test(tc, test_tiles);
+    tcase_add_test(tc, test_parse_errors);
+    tcase_add_test(tc, test_alloc_limits);
+    suite_add_tcase(s, tc);
+
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
