@@ -27,9 +27,9 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --disable-ffplay \
-    --enable-filter=polaroverture,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --enable-filter=polaroverture,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac \
-    --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg \
+    --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
     --enable-demuxer=mov,image2,rawvideo,gif,apng,wav,concat \
     --enable-parser=png,mpeg4video,h264,aac,mjpeg,gif \
