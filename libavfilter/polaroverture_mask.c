@@ -90,6 +90,75 @@ double ff_polaroverture_curve_lookup(const float *absf, double theta)
     return v0 + (v1 - v0) * frac;
 }
 
+/* angle in [-pi, pi) */
+static double wrap_angle(double a)
+{
+    a = fmod(a + M_PI, 2 * M_PI);
+    return (a < 0 ? a + 2 * M_PI : a) - M_PI;
+}
+
+int ff_polaroverture_spin_init(POSpinMap *sm, const float *absf, double spin)
+{
+    sm->reach = av_malloc_array((size_t)PO_SPIN_THETAS * (PO_SPIN_STEPS + 1),
+                                sizeof(*sm->reach));
+    if (!sm->reach)
+        return AVERROR(ENOMEM);
+
+    for (int i = 0; i < PO_SPIN_THETAS; i++) {
+        float *row = sm->reach + (size_t)i * (PO_SPIN_STEPS + 1);
+        double theta = -M_PI + i * (2 * M_PI / PO_SPIN_THETAS);
+        double best = 0;
+
+        row[0] = 0;
+        for (int k = 1; k <= PO_SPIN_STEPS; k++) {
+            double p = (double)k / PO_SPIN_STEPS;
+            double f = ff_polaroverture_curve_lookup(absf, wrap_angle(theta - spin * p));
+            if (p * f > best)   /* false for NaN */
+                best = p * f;
+            row[k] = best;
+        }
+    }
+    return 0;
+}
+
+void ff_polaroverture_spin_free(POSpinMap *sm)
+{
+    av_freep(&sm->reach);
+}
+
+/* first p on one direction's running maximum, interpolated between steps */
+static double reveal_on_row(const float *row, double rho)
+{
+    int lo = 0, hi = PO_SPIN_STEPS;
+
+    if (rho <= 0)
+        return 0;
+    if (!(row[hi] >= rho))
+        return INFINITY;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (row[mid] >= rho)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return (lo + (rho - row[lo]) / (row[hi] - row[lo])) / PO_SPIN_STEPS;
+}
+
+double ff_polaroverture_spin_reveal(const POSpinMap *sm, double theta, double rho)
+{
+    double u = (wrap_angle(theta) + M_PI) * (PO_SPIN_THETAS / (2 * M_PI));
+    int i = av_clip((int)floor(u), 0, PO_SPIN_THETAS - 1);
+    double frac = av_clipd(u - i, 0, 1);
+    double t0 = reveal_on_row(sm->reach + (size_t)i * (PO_SPIN_STEPS + 1), rho);
+    double t1 = reveal_on_row(sm->reach + (size_t)((i + 1) % PO_SPIN_THETAS) *
+                              (PO_SPIN_STEPS + 1), rho);
+
+    if (!isfinite(t0) || !isfinite(t1))
+        return frac < 0.5 ? t0 : t1;
+    return t0 + (t1 - t0) * frac;
+}
+
 double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
                                   int x, int y)
 {
@@ -107,6 +176,9 @@ double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
             theta += M_PI;
     }
 
+    if (pp->spin)
+        return ff_polaroverture_spin_reveal(pp->spin, theta, hypot(dx, dy) / pp->radius);
+
     f = ff_polaroverture_curve_lookup(absf, theta);
     if (!(f > 0))
         return INFINITY;
@@ -115,13 +187,58 @@ double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
     return hypot(dx, dy) / (pp->radius * f);
 }
 
-uint16_t ff_polaroverture_code(double t)
+uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t)
 {
+    if (map == PO_CODES_SPREAD) {
+        if (!(t < INFINITY))
+            return PO_CODE_NEVER;
+        return t <= 0 ? 0 : (uint16_t)ceil(t / (1 + t) * (PO_CODE_NEVER - 1));
+    }
     if (!(t <= 1.0))
         return PO_CODE_NEVER;
     if (t <= 0)
         return 0;
     return (uint16_t)ceil(t * PO_CODE_ONE);
+}
+
+uint16_t ff_polaroverture_code(double t)
+{
+    return ff_polaroverture_map_code(PO_CODES_LINEAR, t);
+}
+
+int ff_polaroverture_area_remap(POMask *masks, int nb_masks)
+{
+    const POMask *luma = &masks[0];
+    size_t n = (size_t)luma->width * luma->height;
+    uint64_t below = 0;
+    uint32_t *count = av_calloc(PO_NB_CODES, sizeof(*count));
+    uint16_t *rank  = av_malloc_array(PO_NB_CODES, sizeof(*rank));
+
+    if (!count || !rank) {
+        av_free(count);
+        av_free(rank);
+        return AVERROR(ENOMEM);
+    }
+    for (size_t i = 0; i < n; i++)
+        count[luma->codes[i]]++;
+    for (int c = 0; c < PO_NB_CODES; c++) {
+        below += count[c];
+        rank[c] = (uint16_t)((below * PO_CODE_ONE + n - 1) / n);
+    }
+
+    /* the rank is monotonic, so tile extremes map to tile extremes */
+    for (int i = 0; i < nb_masks; i++) {
+        POMask *m = &masks[i];
+        for (size_t k = 0; k < (size_t)m->width * m->height; k++)
+            m->codes[k] = rank[m->codes[k]];
+        for (int k = 0; k < m->tiles_x * m->tiles_y; k++) {
+            m->tile_min[k] = rank[m->tile_min[k]];
+            m->tile_max[k] = rank[m->tile_max[k]];
+        }
+    }
+    av_free(count);
+    av_free(rank);
+    return 0;
 }
 
 int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
@@ -152,12 +269,12 @@ void ff_polaroverture_mask_free(POMask *m)
 }
 
 void ff_polaroverture_mask_build(POMask *m, const float *absf,
-                                 const POPolarParams *pp)
+                                 const POPolarParams *pp, enum POCodeMap map)
 {
     for (int y = 0; y < m->height; y++) {
         uint16_t *row = m->codes + (size_t)y * m->width;
         for (int x = 0; x < m->width; x++)
-            row[x] = ff_polaroverture_code(ff_polaroverture_threshold(absf, pp, x, y));
+            row[x] = ff_polaroverture_map_code(map, ff_polaroverture_threshold(absf, pp, x, y));
     }
 
     for (int ty = 0; ty < m->tiles_y; ty++) {

@@ -63,6 +63,19 @@ typedef struct POCurvePreset {
 /** Named curves, terminated by an entry with name NULL. */
 extern const POCurvePreset ff_polaroverture_presets[];
 
+/**
+ * The rotational overture: the curve turns by spin * p. A sample is revealed
+ * at the first p at which r <= p * R * |f(theta - spin * p)|; per direction
+ * theta the running maximum of p * |f(theta - spin * p)| over p turns that
+ * into a lookup, so spin costs nothing per frame.
+ */
+#define PO_SPIN_THETAS  4096
+#define PO_SPIN_STEPS   1024
+
+typedef struct POSpinMap {
+    float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 running maxima
+} POSpinMap;
+
 /** Where a plane's samples sit and how the polar coordinates are taken. */
 typedef struct POPolarParams {
     double x0, y0;      ///< centre, luma pixel coordinates (0 = centre of first pixel)
@@ -70,7 +83,18 @@ typedef struct POPolarParams {
     int half_angle;     ///< fold theta into [-pi/2, pi/2] (the paper's plain atan)
     int log2_sx;        ///< horizontal subsampling of the plane
     int log2_sy;        ///< vertical subsampling of the plane
+    const POSpinMap *spin;  ///< reveal times of a turning curve, or NULL
 } POPolarParams;
+
+/**
+ * How thresholds become codes. Linear timing: code = ceil(T * PO_CODE_ONE),
+ * PO_CODE_NEVER above T = 1. Area timing orders all thresholds, so it first
+ * spreads [0, inf] over the codes with T / (1 + T), then ranks them.
+ */
+enum POCodeMap {
+    PO_CODES_LINEAR,
+    PO_CODES_SPREAD,
+};
 
 /** Quantised switching thresholds of one plane geometry. */
 typedef struct POMask {
@@ -103,8 +127,31 @@ double ff_polaroverture_curve_lookup(const float *absf, double theta);
 double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
                                   int x, int y);
 
-/** Quantise a threshold to a code. */
+/** Quantise a threshold to a code of the linear code map. */
 uint16_t ff_polaroverture_code(double t);
+
+/** Quantise a threshold with a code map. */
+uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t);
+
+/**
+ * Build the reveal-time map of a curve turning by spin radians.
+ * @return 0 or AVERROR(ENOMEM)
+ */
+int ff_polaroverture_spin_init(POSpinMap *sm, const float *absf, double spin);
+
+void ff_polaroverture_spin_free(POSpinMap *sm);
+
+/** First progress at which a sample at (theta, r / R = rho) is inside the curve. */
+double ff_polaroverture_spin_reveal(const POSpinMap *sm, double theta, double rho);
+
+/**
+ * Area timing: replace each code (of PO_CODES_SPREAD) by the fraction of
+ * luma samples whose code is smaller or equal, so that the switched area grows linearly with p and
+ * everything has switched at p = 1.
+ * masks[0], the luma mask, gives the distribution.
+ * @return 0 or AVERROR(ENOMEM)
+ */
+int ff_polaroverture_area_remap(POMask *masks, int nb_masks);
 
 /**
  * Allocate a mask of width x height samples.
@@ -116,6 +163,6 @@ void ff_polaroverture_mask_free(POMask *m);
 
 /** Fill the codes and the per-tile code ranges of an allocated mask. */
 void ff_polaroverture_mask_build(POMask *m, const float *absf,
-                                 const POPolarParams *pp);
+                                 const POPolarParams *pp, enum POCodeMap map);
 
 #endif /* AVFILTER_POLAROVERTURE_MASK_H */

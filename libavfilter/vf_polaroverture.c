@@ -56,14 +56,28 @@ enum Phase {
     PHASE_AFTER,        ///< the second input passes through
 };
 
+enum Timing     { TIMING_LINEAR, TIMING_AREA };
+enum Easing     { EASING_LINEAR, EASING_IN, EASING_OUT, EASING_INOUT };
+enum Angle      { ANGLE_FULL, ANGLE_HALF };
+enum Transition { TRANSITION_POLAR, TRANSITION_FADE };
+
 typedef struct PolarOvertureContext {
     const AVClass *class;
 
     char *curve_str;
     char *x0_str, *y0_str;
     int64_t duration;           ///< microseconds
-    int64_t offset;             ///< microseconds
+    int64_t offset;             ///< microseconds; negative: wait for "start"
     double reach;
+    char *timing_str;
+    double softness;
+    char *easing_str;
+    int invert;
+    char *angle_str;
+    double spin;
+    char *transition_str;
+
+    int timing, easing, angle, transition;  ///< the parsed names
 
     AVExpr *curve;
     float *absf;                ///< |f(theta)| sampled over one turn
@@ -77,24 +91,27 @@ typedef struct PolarOvertureContext {
     uint16_t *weights;          ///< per frame: code -> weight of B
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
 
-    /* timeline, in the main input's time base unless noted */
+    /* timeline, all in the output time base */
     enum Phase phase;
-    AVRational progress_step;   ///< p per tick of the main time base
+    AVRational progress_step;   ///< p per tick
+    int start_requested;        ///< "start" command: begin at the next main frame
     int64_t start_pts;          ///< transition start, AV_NOPTS_VALUE until known
     int64_t duration_pts;
     int64_t pass_from;          ///< second frames at or after this relative time pass
-    int64_t second_first_pts;   ///< second input's time base
+    int64_t second_first_pts;
     AVFrame *main_pending;      ///< main frame waiting for its output
     AVFrame *main_last;         ///< last main frame, held if main ends early
     AVFrame *second_cur;        ///< second frame paired with the current time
     int main_eof, second_eof;
     int64_t main_eof_pts;
-    int64_t second_eof_pts;     ///< second input's time base
+    int64_t second_eof_pts;
     int64_t last_out_pts;
+    int props_checked;
 } PolarOvertureContext;
 
 #define OFFSET(x) offsetof(PolarOvertureContext, x)
 #define FLAGS (AV_OPT_FLAG_FILTERING_PARAM | AV_OPT_FLAG_VIDEO_PARAM)
+#define TFLAGS (FLAGS | AV_OPT_FLAG_RUNTIME_PARAM)
 
 static const AVOption polaroverture_options[] = {
     { "curve", "polar curve f(theta): an expression in theta, W, H, or a preset: "
@@ -102,17 +119,32 @@ static const AVOption polaroverture_options[] = {
                "cossin=cos(theta)+sin(theta) cosec3=0.25/sin(3*theta) circle=1 "
                "cardioid=1+cos(theta) rose3=cos(3*theta) rose4=cos(2*theta) "
                "lemniscate=sqrt(max(cos(2*theta),0))",
-      OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, FLAGS },
+      OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, TFLAGS },
     { "x0", "start point column, expression in W, H (may lie outside the frame)",
-      OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, FLAGS },
+      OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, TFLAGS },
     { "y0", "start point row, expression in W, H (may lie outside the frame)",
-      OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, FLAGS },
+      OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, TFLAGS },
     { "duration", "length of the transition (> 0)",
       OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0, INT64_MAX / 2, FLAGS },
-    { "offset", "start of the transition after the main input's first frame",
-      OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, 0, INT64_MAX / 2, FLAGS },
+    { "offset", "start of the transition after the main input's first frame; -1: wait for the start command",
+      OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000, INT64_MAX / 2, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)",
-      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, FLAGS },
+      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, TFLAGS },
+    { "timing", "how the shape grows: linear (the paper's, r = p*R*|f|) or area "
+                "(the same shapes, the replaced area growing linearly and ending at p = 1)",
+      OFFSET(timing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, FLAGS },
+    { "softness", "edge width as a fraction of the transition, 0 for a hard edge",
+      OFFSET(softness), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, 0, 1, TFLAGS },
+    { "easing", "curve applied to p: linear, in (p^3), out (1-(1-p)^3) or inout (cubic in, then out)",
+      OFFSET(easing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, TFLAGS },
+    { "invert", "closing wipe: weight 1 - w(1 - p), the main input shrinking into the curve",
+      OFFSET(invert), AV_OPT_TYPE_BOOL, { .i64 = 0 }, 0, 1, TFLAGS },
+    { "angle", "how theta is measured: full (atan2(dy, dx)) or half (atan(dy/dx), as in the paper)",
+      OFFSET(angle_str), AV_OPT_TYPE_STRING, { .str = "full" }, 0, 0, FLAGS },
+    { "spin", "rotational overture: radians the curve turns over the transition",
+      OFFSET(spin), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, -1000, 1000, TFLAGS },
+    { "transition", "polar (B grows along the curve) or fade (the paper's linear fade of every pixel)",
+      OFFSET(transition_str), AV_OPT_TYPE_STRING, { .str = "polar" }, 0, 0, FLAGS },
     { NULL }
 };
 
@@ -163,21 +195,56 @@ static int query_formats(const AVFilterContext *ctx,
     return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
 }
 
+/** Parse one of the named options: its index in names[], or an error naming it. */
+static int parse_name(void *log_ctx, const char *option, const char *value,
+                      const char *const *names, int *result)
+{
+    for (int i = 0; names[i]; i++) {
+        if (!strcmp(value, names[i])) {
+            *result = i;
+            return 0;
+        }
+    }
+    av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': allowed values are", option, value);
+    for (int i = 0; names[i]; i++)
+        av_log(log_ctx, AV_LOG_ERROR, "%s %s", i ? "," : "", names[i]);
+    av_log(log_ctx, AV_LOG_ERROR, "\n");
+    return AVERROR(EINVAL);
+}
+
+static const char *const timing_names[]     = { "linear", "area", NULL };
+static const char *const easing_names[]     = { "linear", "in", "out", "inout", NULL };
+static const char *const angle_names[]      = { "full", "half", NULL };
+static const char *const transition_names[] = { "polar", "fade", NULL };
+
 static av_cold int init(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
+    int ret;
 
     if (s->duration <= 0) {
         av_log(ctx, AV_LOG_ERROR, "Invalid duration %"PRId64" us: it must be > 0\n",
                s->duration);
         return AVERROR(EINVAL);
     }
+    if ((ret = parse_name(ctx, "timing", s->timing_str, timing_names, &s->timing)) < 0 ||
+        (ret = parse_name(ctx, "easing", s->easing_str, easing_names, &s->easing)) < 0 ||
+        (ret = parse_name(ctx, "angle", s->angle_str, angle_names, &s->angle)) < 0 ||
+        (ret = parse_name(ctx, "transition", s->transition_str, transition_names,
+                          &s->transition)) < 0)
+        return ret;
 
     s->start_pts = AV_NOPTS_VALUE;
     s->second_first_pts = AV_NOPTS_VALUE;
     s->last_out_pts = AV_NOPTS_VALUE;
 
     return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
+}
+
+static void free_masks(POMask *masks)
+{
+    for (int i = 0; i < 2; i++)
+        ff_polaroverture_mask_free(&masks[i]);
 }
 
 static av_cold void uninit(AVFilterContext *ctx)
@@ -187,10 +254,9 @@ static av_cold void uninit(AVFilterContext *ctx)
     av_expr_free(s->curve);
     s->curve = NULL;
     av_freep(&s->absf);
-    for (int i = 0; i < FF_ARRAY_ELEMS(s->masks); i++) {
-        ff_polaroverture_mask_free(&s->masks[i]);
+    free_masks(s->masks);
+    for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
-    }
     av_freep(&s->weights);
     av_frame_free(&s->main_pending);
     av_frame_free(&s->main_last);
@@ -221,44 +287,71 @@ static int eval_centre(AVFilterContext *ctx, const char *name, const char *expr,
     return 0;
 }
 
-static int build_masks(AVFilterContext *ctx, int w, int h,
-                       const AVPixFmtDescriptor *desc)
+/**
+ * Compute the masks of every plane geometry for the current options into
+ * masks[]; s->masks is left alone, so that a failure keeps the old ones.
+ */
+static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
 {
     PolarOvertureContext *s = ctx->priv;
-    POPolarParams pp = { .radius = s->reach * FFMAX(w, h) };
-    int subsampled = desc->log2_chroma_w || desc->log2_chroma_h;
+    AVFilterLink *outlink = ctx->outputs[0];
+    const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(outlink->format);
+    int w = outlink->w, h = outlink->h;
+    POPolarParams pp = {
+        .radius     = s->reach * FFMAX(w, h),
+        .half_angle = s->angle == ANGLE_HALF,
+    };
+    POSpinMap spin = { NULL };
+    enum POCodeMap codes = s->timing == TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR;
     int ret;
 
     if ((ret = eval_centre(ctx, "x0", s->x0_str, w, h, &pp.x0)) < 0 ||
         (ret = eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
         return ret;
 
-    if (!s->absf && !(s->absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*s->absf))))
-        return AVERROR(ENOMEM);
-    ff_polaroverture_curve_sample(s->absf, s->curve, w, h);
+    ff_polaroverture_curve_sample(s->absf, curve, w, h);
+    if (s->spin) {
+        if ((ret = ff_polaroverture_spin_init(&spin, s->absf, s->spin)) < 0)
+            goto fail;
+        pp.spin = &spin;
+    }
 
-    s->nb_masks = 1 + (subsampled && s->nb_planes > 2);
     for (int i = 0; i < s->nb_masks; i++) {
-        POMask *m = &s->masks[i];
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
         int mh = i ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
 
         pp.log2_sx = i ? desc->log2_chroma_w : 0;
         pp.log2_sy = i ? desc->log2_chroma_h : 0;
-        ff_polaroverture_mask_free(m);
-        av_freep(&s->tile_weight[i]);
-        if ((ret = ff_polaroverture_mask_alloc(m, mw, mh)) < 0 ||
-            !(s->tile_weight[i] = av_malloc_array((size_t)m->tiles_x * m->tiles_y,
-                                                  sizeof(*s->tile_weight[i])))) {
+        if ((ret = ff_polaroverture_mask_alloc(&masks[i], mw, mh)) < 0) {
             av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n",
                    mw, mh);
-            return AVERROR(ENOMEM);
+            goto fail;
         }
-        ff_polaroverture_mask_build(m, s->absf, &pp);
+        ff_polaroverture_mask_build(&masks[i], s->absf, &pp, codes);
     }
-    for (int p = 0; p < s->nb_planes; p++)
-        s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
+    if (s->timing == TIMING_AREA &&
+        (ret = ff_polaroverture_area_remap(masks, s->nb_masks)) < 0)
+        goto fail;
+
+    ff_polaroverture_spin_free(&spin);
     return 0;
+fail:
+    ff_polaroverture_spin_free(&spin);
+    free_masks(masks);
+    return ret;
+}
+
+/** The finest time base in which both inputs' timestamps are exact. */
+static AVRational common_time_base(AVRational a, AVRational b)
+{
+    AVRational tb;
+    int64_t an = (int64_t)a.num * b.den, bn = (int64_t)b.num * a.den;
+
+    if (!av_cmp_q(a, b))
+        return a;
+    if (av_reduce(&tb.num, &tb.den, av_gcd(an, bn), (int64_t)a.den * b.den, INT_MAX))
+        return tb;
+    return AV_TIME_BASE_Q;
 }
 
 static int config_output(AVFilterLink *outlink)
@@ -268,6 +361,8 @@ static int config_output(AVFilterLink *outlink)
     AVFilterLink *mainlink = ctx->inputs[0];
     AVFilterLink *secondlink = ctx->inputs[1];
     const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(mainlink->format);
+    AVRational main_rate = ff_filter_link(mainlink)->frame_rate;
+    AVRational second_rate = ff_filter_link(secondlink)->frame_rate;
     AVRational duration_q;
     int ret;
 
@@ -280,18 +375,33 @@ static int config_output(AVFilterLink *outlink)
 
     outlink->w = mainlink->w;
     outlink->h = mainlink->h;
-    outlink->time_base = mainlink->time_base;
+    outlink->time_base = common_time_base(mainlink->time_base, secondlink->time_base);
     outlink->sample_aspect_ratio = mainlink->sample_aspect_ratio;
-    ff_filter_link(outlink)->frame_rate = ff_filter_link(mainlink)->frame_rate;
+    /* with different rates the output changes rate after the transition */
+    ff_filter_link(outlink)->frame_rate = av_cmp_q(main_rate, second_rate) ?
+                                          (AVRational){ 0, 1 } : main_rate;
 
     s->nb_planes = av_pix_fmt_count_planes(outlink->format);
     s->bytes_per_sample = desc->comp[0].depth > 8 ? 2 : 1;
+    s->nb_masks = 1 + ((desc->log2_chroma_w || desc->log2_chroma_h) && s->nb_planes > 2);
+    for (int p = 0; p < s->nb_planes; p++)
+        s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
 
-    if ((ret = build_masks(ctx, outlink->w, outlink->h, desc)) < 0)
-        return ret;
+    if (!s->absf && !(s->absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*s->absf))))
+        return AVERROR(ENOMEM);
     if (!s->weights && !(s->weights = av_malloc_array(PO_NB_CODES, sizeof(*s->weights))))
         return AVERROR(ENOMEM);
+    free_masks(s->masks);
+    if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
+        return ret;
+    for (int i = 0; i < s->nb_masks; i++) {
+        av_freep(&s->tile_weight[i]);
+        s->tile_weight[i] = av_malloc_array((size_t)s->masks[i].tiles_x * s->masks[i].tiles_y,
+                                            sizeof(*s->tile_weight[i]));
+        if (!s->tile_weight[i])
+            return AVERROR(ENOMEM);
+    }
 
     /* p advances by time_base / duration per tick; kept as a fraction so
      * that p = k / n is exact, as the paper's frames need */
@@ -302,25 +412,63 @@ static int config_output(AVFilterLink *outlink)
     return 0;
 }
 
-/** Fill the per-frame weight table and tile classes for time t of the transition. */
+static double ease(int easing, double p)
+{
+    switch (easing) {
+    case EASING_IN:    return p * p * p;
+    case EASING_OUT:   return 1 - (1 - p) * (1 - p) * (1 - p);
+    case EASING_INOUT: return p < 0.5 ? 4 * p * p * p : 1 - 4 * (1 - p) * (1 - p) * (1 - p);
+    default:           return p;
+    }
+}
+
+/** B's weight of a sample of threshold t at eased progress q, 0..1. */
+static double shape_weight(double q, double t, double softness)
+{
+    double x;
+
+    if (softness <= 0)
+        return t <= q;
+    x = av_clipd((q * (1 + softness) - t) / softness, 0, 1);
+    return x * x * (3 - 2 * x);
+}
+
+/** Fill the weight table and tile classes for time t of the transition. */
 static void set_progress(PolarOvertureContext *s, int64_t t)
 {
-    int64_t code;
-    unsigned cut;
+    double p = (double)t * s->progress_step.num / s->progress_step.den;
 
-    if (t <= 0)
-        code = -1;
-    else if (t >= s->duration_pts)
-        code = PO_CODE_NEVER;
-    else
-        code = av_rescale_rnd(t, (int64_t)s->progress_step.num * PO_CODE_ONE,
-                              s->progress_step.den, AV_ROUND_DOWN);
-    /* B where code <= floor(p * PO_CODE_ONE); all A at p <= 0, all B at p >= 1 */
-    cut = av_clip64(code + 1, 0, PO_NB_CODES);
-    for (unsigned c = 0; c < cut; c++)
-        s->weights[c] = PO_WEIGHT_ONE;
-    for (unsigned c = cut; c < PO_NB_CODES; c++)
-        s->weights[c] = 0;
+    if (t <= 0 || t >= s->duration_pts) {
+        /* the paper's first and last frames: all A, all B */
+        int w = t <= 0 ? 0 : PO_WEIGHT_ONE;
+        for (int c = 0; c < PO_NB_CODES; c++)
+            s->weights[c] = w;
+    } else if (s->transition == TRANSITION_FADE) {
+        int w = lrint(ease(s->easing, p) * PO_WEIGHT_ONE);
+        for (int c = 0; c < PO_NB_CODES; c++)
+            s->weights[c] = w;
+    } else if (s->softness <= 0 && s->easing == EASING_LINEAR) {
+        /* exact: T <= p is code <= floor(p * PO_CODE_ONE); inverted, B where
+         * T > 1 - p, i.e. code > PO_CODE_ONE - ceil(p * PO_CODE_ONE) */
+        int64_t num = (int64_t)s->progress_step.num * PO_CODE_ONE;
+        int64_t cut = s->invert ?
+            PO_CODE_ONE - av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_UP) + 1 :
+            av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_DOWN) + 1;
+        int below = s->invert ? 0 : PO_WEIGHT_ONE;
+
+        cut = av_clip64(cut, 0, PO_NB_CODES);
+        for (int c = 0; c < cut; c++)
+            s->weights[c] = below;
+        for (int c = cut; c < PO_NB_CODES; c++)
+            s->weights[c] = PO_WEIGHT_ONE - below;
+    } else {
+        double q = ease(s->easing, s->invert ? 1 - p : p);
+        for (int c = 0; c < PO_NB_CODES; c++) {
+            double tc = c == PO_CODE_NEVER ? INFINITY : (double)c / PO_CODE_ONE;
+            double w = shape_weight(q, tc, s->softness);
+            s->weights[c] = lrint((s->invert ? 1 - w : w) * PO_WEIGHT_ONE);
+        }
+    }
 
     /* weights are monotonic in the code, so a tile whose extreme codes get
      * the same weight is uniform */
@@ -384,17 +532,52 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
     return 0;
 }
 
-static int check_frame_size(AVFilterContext *ctx, const AVFrame *f, const char *input)
+/** A timestamp of input 'in' in the output time base. */
+static int64_t to_out(AVFilterContext *ctx, int in, int64_t ts)
+{
+    return av_rescale_q(ts, ctx->inputs[in]->time_base, ctx->outputs[0]->time_base);
+}
+
+/**
+ * Check a frame just taken from input 'in' and move its timestamps to the
+ * output time base.
+ */
+static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
 {
     AVFilterLink *outlink = ctx->outputs[0];
+    const char *name = in ? "second" : "main";
 
+    if (f->pts == AV_NOPTS_VALUE) {
+        av_log(ctx, AV_LOG_ERROR, "The %s input has a frame without timestamp\n", name);
+        return AVERROR(EINVAL);
+    }
     if (f->width != outlink->w || f->height != outlink->h) {
         av_log(ctx, AV_LOG_ERROR, "The %s input changed size from %dx%d to %dx%d "
                "mid-stream; insert a scale filter to keep it constant\n",
-               input, outlink->w, outlink->h, f->width, f->height);
+               name, outlink->w, outlink->h, f->width, f->height);
         return AVERROR(EINVAL);
     }
+    f->pts = to_out(ctx, in, f->pts);
+    f->duration = to_out(ctx, in, f->duration);
     return 0;
+}
+
+static void check_props(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    if (s->props_checked)
+        return;
+    s->props_checked = 1;
+    if (a->color_range != b->color_range || a->colorspace != b->colorspace ||
+        av_cmp_q(a->sample_aspect_ratio, b->sample_aspect_ratio))
+        av_log(ctx, AV_LOG_WARNING, "The inputs differ in colour range (%s/%s), "
+               "colour space (%s/%s) or sample aspect ratio (%d:%d/%d:%d); the output "
+               "has the main input's\n",
+               av_color_range_name(a->color_range), av_color_range_name(b->color_range),
+               av_color_space_name(a->colorspace), av_color_space_name(b->colorspace),
+               a->sample_aspect_ratio.num, a->sample_aspect_ratio.den,
+               b->sample_aspect_ratio.num, b->sample_aspect_ratio.den);
 }
 
 /** Output a blend of a and b at time t of the transition, stamped pts. */
@@ -407,10 +590,7 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b
     AVFrame *out;
     int ret;
 
-    if ((ret = check_frame_size(ctx, a, "main")) < 0 ||
-        (ret = check_frame_size(ctx, b, "second")) < 0)
-        return ret;
-
+    check_props(ctx, a, b);
     out = ff_get_video_buffer(outlink, outlink->w, outlink->h);
     if (!out)
         return AVERROR(ENOMEM);
@@ -430,13 +610,43 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b
     return ff_filter_frame(outlink, out);
 }
 
-/** Time of a second-input frame since that input's first frame, main time base. */
-static int64_t second_time(AVFilterContext *ctx, int64_t pts)
+/** Time of a second-input frame since that input's first frame. */
+static int64_t second_time(const PolarOvertureContext *s, int64_t pts)
+{
+    return pts - s->second_first_pts;
+}
+
+/** Take the second input's status if it has ended. */
+static void check_second_eof(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
+    int64_t pts;
+    int status;
 
-    return av_rescale_q(pts - s->second_first_pts, ctx->inputs[1]->time_base,
-                        ctx->outputs[0]->time_base);
+    if (!s->second_eof && ff_inlink_acknowledge_status(ctx->inputs[1], &status, &pts)) {
+        s->second_eof = 1;
+        s->second_eof_pts = to_out(ctx, 1, pts);
+    }
+}
+
+/** Consume the second input's next frame into second_cur. */
+static int consume_second(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFrame *frame;
+    int ret = ff_inlink_consume_frame(ctx->inputs[1], &frame);
+
+    if (ret <= 0)
+        return ret;
+    if ((ret = take_frame(ctx, 1, frame)) < 0) {
+        av_frame_free(&frame);
+        return ret;
+    }
+    if (s->second_first_pts == AV_NOPTS_VALUE)
+        s->second_first_pts = frame->pts;
+    av_frame_free(&s->second_cur);
+    s->second_cur = frame;
+    return 1;
 }
 
 /**
@@ -448,34 +658,21 @@ static int sync_second(AVFilterContext *ctx, int64_t t)
 {
     PolarOvertureContext *s = ctx->priv;
     AVFilterLink *secondlink = ctx->inputs[1];
-    int status, ret;
-    int64_t pts;
+    int ret;
 
     for (;;) {
-        AVFrame *next;
-
-        if (s->second_cur && second_time(ctx, s->second_cur->pts) == t)
+        if (s->second_cur && second_time(s, s->second_cur->pts) == t)
             return 1;
-        next = ff_inlink_queued_frames(secondlink) ?
-               ff_inlink_peek_frame(secondlink, 0) : NULL;
-        if (next) {
-            if (next->pts == AV_NOPTS_VALUE) {
-                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
-                return AVERROR(EINVAL);
-            }
-            if (s->second_first_pts == AV_NOPTS_VALUE)
-                s->second_first_pts = next->pts;
-            if (s->second_cur && second_time(ctx, next->pts) > t)
+        if (ff_inlink_queued_frames(secondlink)) {
+            const AVFrame *next = ff_inlink_peek_frame(secondlink, 0);
+            if (s->second_cur && next->pts != AV_NOPTS_VALUE &&
+                second_time(s, to_out(ctx, 1, next->pts)) > t)
                 return 1;
-            av_frame_free(&s->second_cur);
-            if ((ret = ff_inlink_consume_frame(secondlink, &s->second_cur)) < 0)
+            if ((ret = consume_second(ctx)) < 0)
                 return ret;
             continue;
         }
-        if (!s->second_eof && ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
-            s->second_eof = 1;
-            s->second_eof_pts = pts;
-        }
+        check_second_eof(ctx);
         if (s->second_eof)
             return s->second_cur ? 1 : AVERROR_EOF;
         ff_inlink_request_frame(secondlink);
@@ -483,84 +680,69 @@ static int sync_second(AVFilterContext *ctx, int64_t t)
     }
 }
 
-static int64_t end_pts(AVFilterContext *ctx)
+/** Next frame of the second input: 1 if taken, 0 if requested, AVERROR_EOF. */
+static int next_second(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
+    int ret;
+
+    if (!s->second_eof) {
+        if ((ret = consume_second(ctx)) != 0)
+            return ret;
+        check_second_eof(ctx);
+    }
+    if (s->second_eof)
+        return AVERROR_EOF;
+    ff_inlink_request_frame(ctx->inputs[1]);
+    return 0;
+}
+
+static int64_t end_pts(const PolarOvertureContext *s)
+{
     int64_t end = s->start_pts + s->pass_from;
 
     if (s->second_first_pts != AV_NOPTS_VALUE)
-        end = FFMAX(end, s->start_pts + second_time(ctx, s->second_eof_pts));
+        end = FFMAX(end, s->start_pts + second_time(s, s->second_eof_pts));
     return end;
 }
 
 static int pass_second(AVFilterContext *ctx, AVFrame *frame)
 {
     PolarOvertureContext *s = ctx->priv;
-    AVFilterLink *secondlink = ctx->inputs[1];
-    AVFilterLink *outlink = ctx->outputs[0];
-    int64_t t = second_time(ctx, frame->pts);
-    int ret;
+    int64_t t = second_time(s, frame->pts);
 
     if (t < s->pass_from) {
         av_frame_free(&frame);
         return 0;
     }
-    if ((ret = check_frame_size(ctx, frame, "second")) < 0) {
-        av_frame_free(&frame);
-        return ret;
-    }
     frame->pts = s->start_pts + t;
-    frame->duration = av_rescale_q(frame->duration, secondlink->time_base,
-                                   outlink->time_base);
     s->last_out_pts = frame->pts;
-    return ff_filter_frame(outlink, frame);
+    return ff_filter_frame(ctx->outputs[0], frame);
 }
 
 static int activate_after(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
-    AVFilterLink *secondlink = ctx->inputs[1];
     AVFilterLink *outlink = ctx->outputs[0];
-    AVFrame *frame;
-    int ret, status;
-    int64_t pts;
+    int ret;
 
-    if (s->second_cur) {
-        frame = s->second_cur;
-        s->second_cur = NULL;
-        if ((ret = pass_second(ctx, frame)) < 0)
+    if (!s->second_cur && !s->second_eof) {
+        if ((ret = consume_second(ctx)) < 0)
             return ret;
-        ff_filter_set_ready(ctx, 100);
-        return 0;
+        if (!ret)
+            check_second_eof(ctx);
     }
-
-    if (!s->second_eof) {
-        ret = ff_inlink_consume_frame(secondlink, &frame);
-        if (ret < 0)
-            return ret;
-        if (ret > 0) {
-            if (frame->pts == AV_NOPTS_VALUE) {
-                av_frame_free(&frame);
-                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
-                return AVERROR(EINVAL);
-            }
-            if (s->second_first_pts == AV_NOPTS_VALUE)
-                s->second_first_pts = frame->pts;
-            if ((ret = pass_second(ctx, frame)) < 0)
-                return ret;
-            ff_filter_set_ready(ctx, 100);
-            return 0;
-        }
-        if (ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
-            s->second_eof = 1;
-            s->second_eof_pts = pts;
-        }
+    if (s->second_cur) {
+        AVFrame *frame = s->second_cur;
+        s->second_cur = NULL;
+        ff_filter_set_ready(ctx, 100);
+        return pass_second(ctx, frame);
     }
     if (s->second_eof) {
-        ff_outlink_set_status(outlink, AVERROR_EOF, end_pts(ctx));
+        ff_outlink_set_status(outlink, AVERROR_EOF, end_pts(s));
         return 0;
     }
-    FF_FILTER_FORWARD_WANTED(outlink, secondlink);
+    FF_FILTER_FORWARD_WANTED(outlink, ctx->inputs[1]);
     return FFERROR_NOT_READY;
 }
 
@@ -576,51 +758,12 @@ static int enter_after(AVFilterContext *ctx)
     return 0;
 }
 
-/**
- * Take the next frame of the second input into second_cur.
- * @return 1 if one was taken, 0 if one was requested, AVERROR_EOF at its end
- */
-static int next_second(AVFilterContext *ctx)
-{
-    PolarOvertureContext *s = ctx->priv;
-    AVFilterLink *secondlink = ctx->inputs[1];
-    AVFrame *frame;
-    int ret, status;
-    int64_t pts;
-
-    if (!s->second_eof) {
-        ret = ff_inlink_consume_frame(secondlink, &frame);
-        if (ret < 0)
-            return ret;
-        if (ret > 0) {
-            if (frame->pts == AV_NOPTS_VALUE) {
-                av_frame_free(&frame);
-                av_log(ctx, AV_LOG_ERROR, "The second input has a frame without timestamp\n");
-                return AVERROR(EINVAL);
-            }
-            if (s->second_first_pts == AV_NOPTS_VALUE)
-                s->second_first_pts = frame->pts;
-            av_frame_free(&s->second_cur);
-            s->second_cur = frame;
-            return 1;
-        }
-        if (ff_inlink_acknowledge_status(secondlink, &status, &pts)) {
-            s->second_eof = 1;
-            s->second_eof_pts = pts;
-        }
-    }
-    if (s->second_eof)
-        return AVERROR_EOF;
-    ff_inlink_request_frame(secondlink);
-    return 0;
-}
-
 /** Time step of held frames once both inputs have ended. */
 static int64_t hold_step(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
     AVFilterLink *outlink = ctx->outputs[0];
-    AVRational rate = ff_filter_link(outlink)->frame_rate;
+    AVRational rate = ff_filter_link(ctx->inputs[0])->frame_rate;
 
     if (s->main_last->duration > 0)
         return s->main_last->duration;
@@ -633,7 +776,6 @@ static int64_t hold_step(AVFilterContext *ctx)
 static int activate_main_ended(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
-    AVFilterLink *secondlink = ctx->inputs[1];
     AVFilterLink *outlink = ctx->outputs[0];
     int64_t t, duration;
     int ret;
@@ -648,19 +790,18 @@ static int activate_main_ended(AVFilterContext *ctx)
         if (ret <= 0)
             return ret;
         s->pass_from = 0;
-        s->start_pts = av_rescale_q(s->second_first_pts, secondlink->time_base,
-                                    outlink->time_base);
+        s->start_pts = s->second_first_pts;
         return enter_after(ctx);
     }
 
     /* a main input shorter than the offset starts the transition at its end */
     if (s->start_pts == AV_NOPTS_VALUE || s->start_pts > s->main_eof_pts)
         s->start_pts = s->main_eof_pts;
+    s->phase = PHASE_TRANSITION;
 
-    if (s->second_cur && s->start_pts + second_time(ctx, s->second_cur->pts) > s->last_out_pts) {
-        t = second_time(ctx, s->second_cur->pts);
-        duration = av_rescale_q(s->second_cur->duration, secondlink->time_base,
-                                outlink->time_base);
+    if (s->second_cur && s->start_pts + second_time(s, s->second_cur->pts) > s->last_out_pts) {
+        t = second_time(s, s->second_cur->pts);
+        duration = s->second_cur->duration;
     } else {
         ret = next_second(ctx);
         if (ret == 1) {
@@ -704,23 +845,26 @@ static int activate(AVFilterContext *ctx)
         ret = ff_inlink_consume_frame(mainlink, &s->main_pending);
         if (ret < 0)
             return ret;
-        if (!ret && ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
+        if (ret > 0 && (ret = take_frame(ctx, 0, s->main_pending)) < 0)
+            return ret;
+        if (!s->main_pending && ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
             s->main_eof = 1;
-            s->main_eof_pts = pts;
+            s->main_eof_pts = to_out(ctx, 0, pts);
         }
     }
 
     if (s->main_pending) {
         frame = s->main_pending;
-        if (frame->pts == AV_NOPTS_VALUE) {
-            av_log(ctx, AV_LOG_ERROR, "The main input has a frame without timestamp\n");
-            return AVERROR(EINVAL);
+        if (s->phase == PHASE_BEFORE) {
+            if (s->start_requested)
+                s->start_pts = frame->pts;
+            else if (s->start_pts == AV_NOPTS_VALUE && s->offset >= 0)
+                s->start_pts = frame->pts + av_rescale_q(s->offset, AV_TIME_BASE_Q,
+                                                         outlink->time_base);
         }
-        if (s->start_pts == AV_NOPTS_VALUE)
-            s->start_pts = frame->pts + av_rescale_q(s->offset, AV_TIME_BASE_Q,
-                                                     outlink->time_base);
 
-        if (frame->pts < s->start_pts) {
+        if (s->phase == PHASE_BEFORE &&
+            (s->start_pts == AV_NOPTS_VALUE || frame->pts < s->start_pts)) {
             av_frame_free(&s->main_last);
             if (!(s->main_last = av_frame_clone(frame)))
                 return AVERROR(ENOMEM);
@@ -759,6 +903,104 @@ static int activate(AVFilterContext *ctx)
     return FFERROR_NOT_READY;
 }
 
+/** Options a command may change, saved so that a refused value is undone. */
+typedef struct LiveOptions {
+    char *curve, *x0, *y0, *easing;
+    double reach, softness, spin;
+    int invert;
+} LiveOptions;
+
+static void free_live(LiveOptions *o)
+{
+    av_freep(&o->curve);
+    av_freep(&o->x0);
+    av_freep(&o->y0);
+    av_freep(&o->easing);
+}
+
+static int save_live(const PolarOvertureContext *s, LiveOptions *o)
+{
+    *o = (LiveOptions){
+        .curve    = av_strdup(s->curve_str),
+        .x0       = av_strdup(s->x0_str),
+        .y0       = av_strdup(s->y0_str),
+        .easing   = av_strdup(s->easing_str),
+        .reach    = s->reach,
+        .softness = s->softness,
+        .spin     = s->spin,
+        .invert   = s->invert,
+    };
+    if (!o->curve || !o->x0 || !o->y0 || !o->easing) {
+        free_live(o);
+        return AVERROR(ENOMEM);
+    }
+    return 0;
+}
+
+/** Put the saved values back; takes ownership of the saved strings. */
+static void restore_live(PolarOvertureContext *s, LiveOptions *o)
+{
+    FFSWAP(char *, s->curve_str, o->curve);
+    FFSWAP(char *, s->x0_str, o->x0);
+    FFSWAP(char *, s->y0_str, o->y0);
+    FFSWAP(char *, s->easing_str, o->easing);
+    s->reach    = o->reach;
+    s->softness = o->softness;
+    s->spin     = o->spin;
+    s->invert   = o->invert;
+    free_live(o);
+}
+
+static int process_command(AVFilterContext *ctx, const char *cmd, const char *args,
+                           char *res, int res_len, int flags)
+{
+    PolarOvertureContext *s = ctx->priv;
+    POMask masks[2] = { { 0 } };
+    AVExpr *curve = NULL;
+    LiveOptions saved;
+    int easing = s->easing, ret;
+
+    if (!strcmp(cmd, "start")) {
+        if (s->phase != PHASE_BEFORE) {
+            av_log(ctx, AV_LOG_WARNING, "start: the transition has already begun\n");
+            return AVERROR(EINVAL);
+        }
+        s->start_requested = 1;
+        return 0;
+    }
+
+    if ((ret = save_live(s, &saved)) < 0)
+        return ret;
+    if ((ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags)) < 0)
+        goto refuse;
+    if (!ctx->outputs[0]->w) {   /* not configured yet: config_output will build */
+        free_live(&saved);
+        return ret;
+    }
+    if ((ret = parse_name(ctx, "easing", s->easing_str, easing_names, &easing)) < 0 ||
+        (ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx)) < 0 ||
+        (ret = build_masks(ctx, curve, masks)) < 0)
+        goto refuse;
+
+    free_masks(s->masks);
+    memcpy(s->masks, masks, sizeof(masks));
+    av_expr_free(s->curve);
+    s->curve = curve;
+    s->easing = easing;
+    free_live(&saved);
+    return 0;
+
+refuse:
+    av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused; the previous value is kept\n",
+           cmd, args ? args : "");
+    av_expr_free(curve);
+    restore_live(s, &saved);
+    if (ctx->outputs[0]->w)    /* the curve table holds the refused curve */
+        ff_polaroverture_curve_sample(s->absf, s->curve, ctx->outputs[0]->w,
+                                      ctx->outputs[0]->h);
+    return ret;
+}
+
 static const AVFilterPad polaroverture_inputs[] = {
     {
         .name = "main",
@@ -787,6 +1029,7 @@ const PO_FILTER ff_vf_polaroverture = {
     .init                  = init,
     .uninit                = uninit,
     .activate              = activate,
+    .process_command       = process_command,
     FILTER_INPUTS(polaroverture_inputs),
     FILTER_OUTPUTS(polaroverture_outputs),
     FILTER_QUERY_FUNC2(query_formats),

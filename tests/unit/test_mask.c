@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include "libavutil/eval.h"
+#include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
 #include "libavfilter/polaroverture_mask.h"
 
@@ -135,7 +136,7 @@ START_TEST(test_centre_off_frame)
     POMask m;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 64, 48), 0);
-    ff_polaroverture_mask_build(&m, absf, &pp);
+    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
     for (int y = 0; y < 48; y++) {
         const uint16_t *row = m.codes + y * 64;
         ck_assert_uint_gt(row[0], 0);
@@ -200,7 +201,7 @@ START_TEST(test_tiles)
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 150, 37), 0);
     ck_assert_int_eq(m.tiles_x, 3);
     ck_assert_int_eq(m.tiles_y, 3);
-    ff_polaroverture_mask_build(&m, absf, &pp);
+    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
     for (int ty = 0; ty < m.tiles_y; ty++)
         for (int tx = 0; tx < m.tiles_x; tx++) {
             unsigned lo = 65535, hi = 0;
@@ -242,6 +243,125 @@ START_TEST(test_alloc_limits)
 }
 END_TEST
 
+START_TEST(test_area_timing)
+{
+    /* area timing: the switched fraction of luma samples is p at every p,
+     * and everything has switched at p = 1, even for a curve with zeros */
+    static const char *const curves[] = { "rose3", "cos", "circle", "cosec3" };
+    POPolarParams pp = { .x0 = 71.5, .y0 = 40, .radius = 160 };
+    float *absf = sample(curves[_i], 160, 90);
+    POMask m;
+    const int n = 160 * 90;
+
+    ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 160, 90), 0);
+    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_SPREAD);
+    ck_assert_int_eq(ff_polaroverture_area_remap(&m, 1), 0);
+    for (int k = 1; k <= 20; k++) {
+        unsigned cut = k * (PO_CODE_ONE / 20);
+        int switched = 0;
+        for (int i = 0; i < n; i++)
+            switched += m.codes[i] <= cut;
+        ck_assert_msg(fabs((double)switched / n - k / 20.0) <= 0.01,
+                      "%s: at p = %g %d of %d switched", curves[_i], k / 20.0, switched, n);
+    }
+    for (int i = 0; i < n; i++)
+        ck_assert_uint_le(m.codes[i], PO_CODE_ONE);
+    ff_polaroverture_mask_free(&m);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_linear_final_jump)
+{
+    /* the contrast case: linear timing of cos leaves the rays near its
+     * zeros for p = 1, where they all switch at once */
+    POPolarParams pp = { .x0 = 79.5, .y0 = 44.5, .radius = 160 };
+    float *absf = sample("cos", 160, 90);
+    POMask m;
+    int never = 0;
+
+    ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 160, 90), 0);
+    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
+    for (int i = 0; i < 160 * 90; i++)
+        never += m.codes[i] == PO_CODE_NEVER;
+    ck_assert_int_gt(never, 160 * 90 / 20);
+    ff_polaroverture_mask_free(&m);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_spin_reveal)
+{
+    /* the reveal time of a turning cos(theta) checked against the curve
+     * itself: inside it at p*, outside at every earlier p */
+    const double spin = 2.5;
+    float *absf = sample("cos", 100, 100);
+    POSpinMap sm;
+
+    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, spin), 0);
+    for (int i = 0; i < 64; i++) {
+        double theta = -M_PI + i * (2 * M_PI / 64) + 0.01;
+        for (int j = 1; j <= 8; j++) {
+            double rho = j / 10.0;
+            double t = ff_polaroverture_spin_reveal(&sm, theta, rho);
+            double best = 0;
+            for (int k = 0; k <= 4000; k++) {
+                double p = k / 4000.0;
+                double reach = p * fabs(cos(theta - spin * p));
+                if (p < t - 0.005)
+                    best = fmax(best, reach);
+            }
+            ck_assert_msg(best < rho, "theta %g rho %g: inside before %g", theta, rho, t);
+            if (isfinite(t))
+                ck_assert_msg(t * fabs(cos(theta - spin * t)) >= rho - 0.01,
+                              "theta %g rho %g: not inside at %g", theta, rho, t);
+        }
+    }
+    ff_polaroverture_spin_free(&sm);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_spin_circle_unchanged)
+{
+    /* a circle looks the same however it turns */
+    POPolarParams pp = { .x0 = 20, .y0 = 10, .radius = 40 };
+    float *absf = sample("circle", 40, 20);
+    POSpinMap sm;
+
+    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3), 0);
+    for (int y = 0; y < 20; y++)
+        for (int x = 0; x < 40; x++) {
+            double t = ff_polaroverture_threshold(absf, &pp, x, y);
+            pp.spin = &sm;
+            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, x, y), t, 1e-4);
+            pp.spin = NULL;
+        }
+    ff_polaroverture_spin_free(&sm);
+    av_free(absf);
+}
+END_TEST
+
+START_TEST(test_half_angle)
+{
+    /* half: theta folded into [-pi/2, pi/2], so cos + sin repeats through
+     * the centre; full tells the two sides apart */
+    POPolarParams full = { .x0 = 10, .y0 = 10, .radius = 20 };
+    POPolarParams half = { .x0 = 10, .y0 = 10, .radius = 20, .half_angle = 1 };
+    float *absf = sample("cossin", 20, 20);
+    double r = hypot(3, 1);
+
+    /* (13, 11): theta = atan(1/3); (7, 9): atan2 gives theta - pi */
+    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &half, 7, 9),
+                            ff_polaroverture_threshold(absf, &half, 13, 11), 1e-9);
+    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &half, 7, 9),
+                            r / (20 * (cos(atan(1 / 3.0)) + sin(atan(1 / 3.0)))), 1e-6);
+    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &full, 7, 9),
+                            r / (20 * fabs(cos(atan2(-1, -3)) + sin(atan2(-1, -3)))), 1e-6);
+    av_free(absf);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("polaroverture_mask");
@@ -259,6 +379,11 @@ int main(void)
     tcase_add_test(tc, test_tiles);
     tcase_add_test(tc, test_parse_errors);
     tcase_add_test(tc, test_alloc_limits);
+    tcase_add_loop_test(tc, test_area_timing, 0, 4);
+    tcase_add_test(tc, test_linear_final_jump);
+    tcase_add_test(tc, test_spin_reveal);
+    tcase_add_test(tc, test_spin_circle_unchanged);
+    tcase_add_test(tc, test_half_angle);
     suite_add_tcase(s, tc);
 
     sr = srunner_create(s);
