@@ -5,7 +5,7 @@
 expect_error() {
     out=$(timeout 60 "$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex "$3" -f null - 2>&1)
     rc=$?
-    if [ $rc -ne 0 ] && [ $rc -ne 124 ] && echo "$out" | grep -qF -- "$2"; then
+    if failed_cleanly $rc && echo "$out" | grep -qF -- "$2"; then
         ok "$1"
     else
         notok "$1"
@@ -31,3 +31,21 @@ expect_error "centre with an unknown variable" "Invalid y0 'Z/2': expected an ex
 expect_error "reach 0" "for parameter 'reach' out of range" "${G}polaroverture=reach=0"
 expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite number of pixels is required" \
     "${G}polaroverture=x0=1/0"
+expect_error "unknown timing" "Invalid timing 'fast': allowed values are linear, area" "${G}polaroverture=timing=fast"
+expect_error "unknown easing" "Invalid easing 'cubic': allowed values are linear, in, out, inout" "${G}polaroverture=easing=cubic"
+expect_error "unknown angle" "Invalid angle 'quarter': allowed values are full, half" "${G}polaroverture=angle=quarter"
+expect_error "unknown transition" "Invalid transition 'wipe': allowed values are polar, fade" "${G}polaroverture=transition=wipe"
+expect_error "softness above 1" "Value 1.500000 for parameter 'softness' out of range [0 - 1]" "${G}polaroverture=softness=1.5"
+expect_error "negative softness" "Value -0.100000 for parameter 'softness' out of range [0 - 1]" "${G}polaroverture=softness=-0.1"
+expect_error "unknown variable in the curve" "Invalid curve 'cos(phi)'" "${G}polaroverture=curve=cos(phi)"
+
+# a mask too big for the memory there is: 16000x16000 (512 MB) under a 512 MiB limit
+out=$( (ulimit -v 524288; "$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
+       "color=s=16000x16000:d=0.04,format=gray[a];color=s=16000x16000:d=0.04,format=gray[b];[a][b]polaroverture" -f null -) 2>&1)
+rc=$?
+if failed_cleanly $rc && echo "$out" | grep -q "Cannot allocate the 16000x16000 mask: out of memory"; then
+    ok "mask too big for memory"
+else
+    notok "mask too big for memory"
+    echo "$out" | sed 's/^/#   /' | head -5
+fi

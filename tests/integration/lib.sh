@@ -28,3 +28,18 @@ ff() { "$FFMPEG" -nostdin -hide_banner -loglevel error "$@"; }
 crc_of() {
     ff -filter_complex "$1" -bitexact -f framecrc - | awk -F', *' '/^[0-9]/ { print $2, $6 }'
 }
+
+# rawstat, compiled once per test run
+rawstat() {
+    [ -x "$WORK/rawstat" ] || cc -O2 -o "$WORK/rawstat" "$TOP/tests/integration/rawstat.c" -lm || return 2
+    "$WORK/rawstat" "$@"
+}
+
+# an exit status of a clean failure: non-zero, not a crash signal
+# (SIGILL, SIGABRT, SIGBUS, SIGFPE, SIGSEGV) and not a timeout
+failed_cleanly() {
+    case $1 in
+        0|124|132|134|135|136|139) return 1 ;;
+        *) return 0 ;;
+    esac
+}

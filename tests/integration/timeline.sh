@@ -12,7 +12,7 @@ crc_of "$SECOND:d=2" > "$WORK/second.crc"
 
 run() { crc_of "$1" > "$WORK/out.crc"; }
 pts_list() { awk '{ printf "%s ", $1 }' "$WORK/out.crc"; }
-seq_list() { seq "$1" "$2" | tr '\n' ' '; }
+seq_list() { seq "$@" | tr "\n" " "; }
 crc_at() { sed -n "$(($2 + 1))p" "$1" | cut -d' ' -f2; }   # FILE INDEX (0-based)
 frames() { wc -l < "$WORK/out.crc" | tr -d ' '; }
 
@@ -63,3 +63,30 @@ check_eq "second ends mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_lis
 run "$MAIN:d=0.56[a];$SECOND:d=0.08[b];[a][b]polaroverture=offset=0.48:duration=0.4"
 check_eq "both end mid-transition: 22 frames" "$(frames)" 22
 check_eq "both end mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_list 0 21)"
+
+# different frame rates and time bases, which xfade refuses: main 25 fps in
+# 1/25, second 50 fps in 1/1000; the output uses 1/1000, exact for both
+G="$MAIN:d=2[a];smptehdbars=s=$S:r=50:d=2,settb=1/1000[b];[a][b]"
+run "${G}polaroverture=offset=0.48:duration=0.4"
+check_eq "25 + 50 fps: 12 main, 10 blended, 80 second frames" "$(frames)" 102
+check_eq "25 + 50 fps: main's timestamps every 40 ms, then second's every 20 ms" \
+    "$(pts_list)" "$(seq_list 0 40 840)$(seq_list 880 20 2460)"
+check_eq "25 + 50 fps: time base 1/1000" \
+    "$(ff -filter_complex "${G}polaroverture=offset=0.48:duration=0.4" -f framecrc - | sed -n 's/^#tb 0: //p')" "1/1000"
+if ff -filter_complex "${G}xfade=offset=0.48:duration=0.4" -f null - 2>/dev/null; then
+    notok "xfade refuses the same inputs"
+else
+    ok "xfade refuses the same inputs"
+fi
+
+# properties come from main; a difference is a warning
+warn=$("$FFMPEG" -nostdin -hide_banner -loglevel warning -filter_complex \
+       "$MAIN:d=0.4[a];$SECOND:d=0.4,setsar=2[b];[a][b]polaroverture=duration=0.2" -f null - 2>&1)
+check "differing sample aspect ratio: a warning" sh -c 'echo "$0" | grep -q "The inputs differ in colour range"' "$warn"
+
+# a mid-stream size change is an error, not a crash
+out=$("$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
+      "$MAIN:d=1[a];$SECOND:d=1,scale=w='if(gte(t,0.2),32,64)':h=48:eval=frame[b];[a][b]polaroverture=duration=0.5" -f null - 2>&1)
+rc=$?
+check "mid-stream size change: a clean failure (exit status $rc)" failed_cleanly $rc
+check "mid-stream size change: the error says so" sh -c 'echo "$0" | grep -q "The second input changed size from 64x48 to 32x48 mid-stream"' "$out"
