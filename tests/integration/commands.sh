@@ -1,0 +1,54 @@
+# Runtime commands (sendcmd): the masks are rebuilt before the next frame, a
+# refused value keeps the old one and the stream goes on, "start" begins the
+# transition at the next main frame.
+. "$TOP/tests/integration/lib.sh"
+
+S=64x48
+# transition from frame 12 (0.48 s) for 20 frames (0.8 s); commands at 0.6 s = frame 15
+run() {   # COMMANDS OPTIONS OUT
+    send=
+    if [ -n "$1" ]; then
+        printf '%s\n' "$1" > "$WORK/cmds.txt"
+        send=",sendcmd=f=$WORK/cmds.txt"
+    fi
+    crc_of "testsrc2=s=$S:r=25:d=2$send[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8:$2" > "$WORK/$3.crc"
+}
+frames_of() { sed -n "$(($2 + 1)),$(($3 + 1))p" "$WORK/$1.crc" | cut -d' ' -f2 | tr '\n' ' '; }
+
+run "" "curve=cos" base
+for cmd in "curve rose3" "x0 0" "y0 H" "reach 0.5" "softness 0.2" "easing in" "invert 1" "spin 2"; do
+    name=${cmd%% *}
+    value=${cmd#* }
+    run "0.6 polaroverture $cmd;" "curve=cos" cmd
+    run "" "curve=cos:$name=$value" direct
+    check_eq "command '$cmd': frames before it unchanged" "$(frames_of cmd 0 14)" "$(frames_of base 0 14)"
+    check_eq "command '$cmd': frames from it on as if set from the start" \
+        "$(frames_of cmd 15 31)" "$(frames_of direct 15 31)"
+    check "command '$cmd': it changed the output" test "$(frames_of cmd 15 31)" != "$(frames_of base 15 31)"
+done
+
+# refused values: an error, the old value kept, the stream goes on
+for cmd in "curve cos(" "softness 2" "easing fast" "x0 0/0" "curve nothing"; do
+    printf '%s\n' "0.6 polaroverture $cmd;" > "$WORK/cmds.txt"
+    log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel error -filter_complex \
+          "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8" \
+          -bitexact -f framecrc "$WORK/refused.txt" 2>&1)
+    rc=$?
+    awk -F', *' '/^[0-9]/ { print $2, $6 }' "$WORK/refused.txt" > "$WORK/refused.crc"
+    check_eq "refused '$cmd': exit status 0, the stream goes on" $rc 0
+    check "refused '$cmd': an error says so" sh -c 'echo "$0" | grep -qF "Command '"'"'$1'"'"' refused; the previous value is kept"' "$log" "$cmd"
+    check_eq "refused '$cmd': output as without it" "$(frames_of refused 0 61)" "$(frames_of base 0 61)"
+done
+
+# start: offset=-1 waits for the command; it starts at the next main frame (20)
+printf '%s\n' "0.8 polaroverture start;" > "$WORK/cmds.txt"
+crc_of "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=-1:duration=0.4" > "$WORK/start.crc"
+crc_of "testsrc2=s=$S:r=25:d=2" > "$WORK/main.crc"
+check_eq "start: 20 main frames, 10 blended, 40 second" "$(wc -l < "$WORK/start.crc" | tr -d ' ')" 70
+check_eq "start: main passes until the command" "$(frames_of start 0 20)" "$(frames_of main 0 20)"
+check "start: blending from frame 21" test "$(frames_of start 21 21)" != "$(frames_of main 21 21)"
+check_eq "start: timestamps 0..69" "$(cut -d' ' -f1 "$WORK/start.crc" | tr '\n' ' ')" "$(seq 0 69 | tr '\n' ' ')"
+
+# offset=-1 and no command: main plays out, then the transition at its end
+crc_of "testsrc2=s=$S:r=25:d=1[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=-1:duration=0.4" > "$WORK/nostart.crc"
+check_eq "offset=-1 without start: 25 main, 10 blended, 40 second" "$(wc -l < "$WORK/nostart.crc" | tr -d ' ')" 75
