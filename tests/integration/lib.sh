@@ -22,7 +22,7 @@ check_eq() {
     fi
 }
 
-ff() { "$FFMPEG" -nostdin -hide_banner -loglevel error "$@"; }
+ff() { "$FFMPEG" -nostdin -y -hide_banner -loglevel error "$@"; }
 
 # framecrc of a filtergraph: prints "pts crc" per frame
 crc_of() {

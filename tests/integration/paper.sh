@@ -28,3 +28,21 @@ if "$WORK/paper_reference" "$WORK/a.gbrp" "$WORK/b.gbrp" "$WORK/swapped.gbrp" 60
 else
     ok "swapped start point differs from the reference"
 fi
+
+# the paper's plain atan matters for a curve whose period is not pi: cos + sin
+# with angle=half, from a start point off the frame (row -20.5, column 900.5,
+# i.e. x0 = 899.5, y0 = -21.5)
+render "curve=cossin:angle=half:x0=899.5:y0=-21.5:duration=0.32" "$WORK/half.gbrp" || exit 1
+check "angle=half, cos + sin, start point off the frame: equal to the reference" \
+    "$WORK/paper_reference" "$WORK/a.gbrp" "$WORK/b.gbrp" "$WORK/half.gbrp" 600 800 9 -20.5 900.5 16 0.001 cossin
+# |cos + sin| repeats every pi, so only a curve that does not, such as the
+# cardioid, tells atan from atan2
+render "curve=cardioid:angle=half:x0=899.5:y0=-21.5:duration=0.32" "$WORK/half.gbrp" || exit 1
+check "angle=half, cardioid, start point off the frame: equal to the reference" \
+    "$WORK/paper_reference" "$WORK/a.gbrp" "$WORK/b.gbrp" "$WORK/half.gbrp" 600 800 9 -20.5 900.5 16 0.001 cardioid
+render "curve=cardioid:x0=899.5:y0=-21.5:duration=0.32" "$WORK/full.gbrp" || exit 1
+if "$WORK/paper_reference" "$WORK/a.gbrp" "$WORK/b.gbrp" "$WORK/full.gbrp" 600 800 9 -20.5 900.5 16 0.001 cardioid >/dev/null; then
+    notok "angle=full differs from the paper's atan for the cardioid"
+else
+    ok "angle=full differs from the paper's atan for the cardioid"
+fi

@@ -4,15 +4,17 @@
  * filter's frames with it and reports the differing pixels and how far they
  * lie from the curve.
  *
- *   paper_reference A.gbrp B.gbrp OUT.gbrp ROWS COLS FR X0 Y0 MAX_DIFF MAX_MARGIN
+ *   paper_reference A.gbrp B.gbrp OUT.gbrp ROWS COLS FR X0 Y0 MAX_DIFF MAX_MARGIN [CURVE]
  *
  * A, B: one gbrp frame each; OUT: FR gbrp frames from the filter; X0, Y0: the
- * paper's start point (row, column).
+ * paper's start point (row, column); CURVE: cos (the default), cossin (the
+ * paper's cos(theta) + sin(theta)) or cardioid (1 + cos(theta)).
  */
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static unsigned char *load(const char *path, size_t size)
 {
@@ -29,10 +31,11 @@ static unsigned char *load(const char *path, size_t size)
 
 int main(int argc, char **argv)
 {
-    if (argc != 11) {
-        fprintf(stderr, "usage: %s A B OUT ROWS COLS FR X0 Y0 MAX_DIFF MAX_MARGIN\n", argv[0]);
+    if (argc != 11 && argc != 12) {
+        fprintf(stderr, "usage: %s A B OUT ROWS COLS FR X0 Y0 MAX_DIFF MAX_MARGIN [CURVE]\n", argv[0]);
         return 2;
     }
+    const char *curve = argc == 12 ? argv[11] : "cos";
     int M = atoi(argv[4]), N = atoi(argv[5]), fr = atoi(argv[6]);
     double x0 = atof(argv[7]), y0 = atof(argv[8]);
     long max_diff = atol(argv[9]);
@@ -53,7 +56,9 @@ int main(int argc, char **argv)
                 double X = m, Y = n;                                  /* step 2 */
                 double r = sqrt((X - x0) * (X - x0) + (Y - y0) * (Y - y0));
                 double theta = atan((X - x0) / (Y - y0));             /* step 4 */
-                double bound = fabs(k * a * cos(theta));              /* f = cos */
+                double f = !strcmp(curve, "cossin")   ? cos(theta) + sin(theta) :
+                           !strcmp(curve, "cardioid") ? 1 + cos(theta) : cos(theta);
+                double bound = fabs(k * a * f);
                 size_t i = (size_t)(m - 1) * N + (n - 1);
                 /* step 6: frame 1 is A, frame fr is B */
                 int use_b = k == 0 ? 0 : k == fr - 1 ? 1 : r <= bound;
