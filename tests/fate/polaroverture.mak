@@ -1,11 +1,54 @@
-# polaroverture: framecrc of each format family and of the paper's configuration
-FATE_POLAROVERTURE_TESTS = paper yuv420p yuv422p10 yuva444p16 gray gbrap expr
+# polaroverture: framecrc of each format family, the paper's configuration
+# and each option. The graphs are in tests/filtergraphs/polaroverture-*.
+FATE_POLAROVERTURE_TESTS = 1x1 area expr fade gbrap gbrp12 gray gray16 half invert odd420 paper spin yuv410p yuv411p yuv420p yuv422p10 yuv440p yuva420p10 yuva444p16 yuvj420p 
 
 FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLAROVERTURE TESTSRC2 SMPTEHDBARS COLOR FORMAT, FILE_PROTOCOL) += \
     $(FATE_POLAROVERTURE_TESTS:%=fate-filter-polaroverture-%)
 
+fate-filter-polaroverture-1x1: tests/data/filtergraphs/polaroverture-1x1
+fate-filter-polaroverture-1x1: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-1x1
+
+fate-filter-polaroverture-area: tests/data/filtergraphs/polaroverture-area
+fate-filter-polaroverture-area: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-area
+
+fate-filter-polaroverture-expr: tests/data/filtergraphs/polaroverture-expr
+fate-filter-polaroverture-expr: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-expr
+
+fate-filter-polaroverture-fade: tests/data/filtergraphs/polaroverture-fade
+fate-filter-polaroverture-fade: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-fade
+
+fate-filter-polaroverture-gbrap: tests/data/filtergraphs/polaroverture-gbrap
+fate-filter-polaroverture-gbrap: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gbrap
+
+fate-filter-polaroverture-gbrp12: tests/data/filtergraphs/polaroverture-gbrp12
+fate-filter-polaroverture-gbrp12: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gbrp12
+
+fate-filter-polaroverture-gray: tests/data/filtergraphs/polaroverture-gray
+fate-filter-polaroverture-gray: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gray
+
+fate-filter-polaroverture-gray16: tests/data/filtergraphs/polaroverture-gray16
+fate-filter-polaroverture-gray16: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gray16
+
+fate-filter-polaroverture-half: tests/data/filtergraphs/polaroverture-half
+fate-filter-polaroverture-half: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-half
+
+fate-filter-polaroverture-invert: tests/data/filtergraphs/polaroverture-invert
+fate-filter-polaroverture-invert: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-invert
+
+fate-filter-polaroverture-odd420: tests/data/filtergraphs/polaroverture-odd420
+fate-filter-polaroverture-odd420: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-odd420
+
 fate-filter-polaroverture-paper: tests/data/filtergraphs/polaroverture-paper
 fate-filter-polaroverture-paper: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-paper
+
+fate-filter-polaroverture-spin: tests/data/filtergraphs/polaroverture-spin
+fate-filter-polaroverture-spin: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-spin
+
+fate-filter-polaroverture-yuv410p: tests/data/filtergraphs/polaroverture-yuv410p
+fate-filter-polaroverture-yuv410p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv410p
+
+fate-filter-polaroverture-yuv411p: tests/data/filtergraphs/polaroverture-yuv411p
+fate-filter-polaroverture-yuv411p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv411p
 
 fate-filter-polaroverture-yuv420p: tests/data/filtergraphs/polaroverture-yuv420p
 fate-filter-polaroverture-yuv420p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv420p
@@ -13,17 +56,17 @@ fate-filter-polaroverture-yuv420p: CMD = framecrc -/filter_complex $(TARGET_PATH
 fate-filter-polaroverture-yuv422p10: tests/data/filtergraphs/polaroverture-yuv422p10
 fate-filter-polaroverture-yuv422p10: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv422p10
 
+fate-filter-polaroverture-yuv440p: tests/data/filtergraphs/polaroverture-yuv440p
+fate-filter-polaroverture-yuv440p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv440p
+
+fate-filter-polaroverture-yuva420p10: tests/data/filtergraphs/polaroverture-yuva420p10
+fate-filter-polaroverture-yuva420p10: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuva420p10
+
 fate-filter-polaroverture-yuva444p16: tests/data/filtergraphs/polaroverture-yuva444p16
 fate-filter-polaroverture-yuva444p16: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuva444p16
 
-fate-filter-polaroverture-gray: tests/data/filtergraphs/polaroverture-gray
-fate-filter-polaroverture-gray: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gray
-
-fate-filter-polaroverture-gbrap: tests/data/filtergraphs/polaroverture-gbrap
-fate-filter-polaroverture-gbrap: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-gbrap
-
-fate-filter-polaroverture-expr: tests/data/filtergraphs/polaroverture-expr
-fate-filter-polaroverture-expr: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-expr
+fate-filter-polaroverture-yuvj420p: tests/data/filtergraphs/polaroverture-yuvj420p
+fate-filter-polaroverture-yuvj420p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuvj420p
 
 FATE_FFMPEG += $(FATE_POLAROVERTURE-yes)
 fate-polaroverture: $(FATE_POLAROVERTURE-yes)
