@@ -8,7 +8,7 @@ check "help names the filter" has "Filter polaroverture"
 check "help shows input #0 main" has "#0: main (video)"
 check "help shows input #1 second" has "#1: second (video)"
 check "help shows slice threading" has "slice threading supported"
-for opt in curve x0 y0 duration offset reach; do
+for opt in curve x0 y0 duration offset reach timing softness easing invert angle spin transition; do
     check "help lists option $opt" has "^  *$opt  "
 done
 for preset in cos sin2 cos2 cossin cosec3 circle cardioid rose3 rose4 lemniscate; do

@@ -90,3 +90,14 @@ out=$("$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
 rc=$?
 check "mid-stream size change: a clean failure (exit status $rc)" failed_cleanly $rc
 check "mid-stream size change: the error says so" sh -c 'echo "$0" | grep -q "The second input changed size from 64x48 to 32x48 mid-stream"' "$out"
+
+# pairing: each blended frame takes the second input's frame at the same
+# time since the start; with reach 1000 all of B shows at any p > 0, so
+# blended frame k (40 ms apart) is the 50 fps second input's frame 2k
+crc_of "testsrc2=s=$S:r=50:d=2" > "$WORK/second50.crc"
+run "$MAIN:d=2[a];testsrc2=s=$S:r=50:d=2,setpts=PTS+37[b];[a][b]polaroverture=curve=circle:reach=1000:offset=0.48:duration=0.4"
+paired=1
+for k in 1 2 3 4 5 6 7 8 9; do
+    [ "$(crc_at "$WORK/out.crc" $((12 + k)))" = "$(crc_at "$WORK/second50.crc" $((2 * k)))" ] || paired=0
+done
+check_eq "25 + 50 fps: blended frame k shows the second input's frame 2k" $paired 1
