@@ -113,7 +113,7 @@ check-versions:
 	    $(MAKE) --no-print-directory ffmpeg BUILDDIR=build/$$v FFMPEG_VERSION=$$v \
 	        FFMPEG_API=$$api FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= || exit 1; \
 	done
-	@tests/run-tests $(addprefix build/,$(CHECK_VERSIONS)) -- unit fate integration
+	@tests/run-tests "$(addprefix build/,$(CHECK_VERSIONS))" unit fate integration
 
 # --- demo, install, upstream patch ---
 

@@ -194,7 +194,7 @@ uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t)
             return PO_CODE_NEVER;
         return t <= 0 ? 0 : (uint16_t)ceil(t / (1 + t) * (PO_CODE_NEVER - 1));
     }
-    if (!(t <= 1.0))
+    if (!(t <= PO_T_MAX))
         return PO_CODE_NEVER;
     if (t <= 0)
         return 0;

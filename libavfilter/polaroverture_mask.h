@@ -28,6 +28,8 @@
  * B at progress T = r / (R * |f(theta)|). T is stored as a code
  * c = ceil(T * PO_CODE_ONE) so that "T <= p" becomes the integer test
  * "c <= floor(p * PO_CODE_ONE)", exact whenever p * PO_CODE_ONE is whole.
+ * Codes reach T = 2, as far as the widest soft edge (p (1 + s) - T) / s
+ * looks before p = 1.
  */
 
 #ifndef AVFILTER_POLAROVERTURE_MASK_H
@@ -41,12 +43,15 @@
 #define PO_CURVE_STEPS  65536
 
 /**
- * Code of T = 1. 65520 = 2^4 * 3^2 * 5 * 7 * 13, so p = k / n lands exactly
- * on a code for every n up to 16 and many more (the paper's fr - 1 = 8).
+ * Code of T = 1. 32760 = 2^3 * 3^2 * 5 * 7 * 13, so p = k / n lands exactly
+ * on a code for n = 2..10, 12, 13, 14, 15 and many more (the paper's fr - 1 = 8).
  */
-#define PO_CODE_ONE     65520
+#define PO_CODE_ONE     32760
 
-/** Code of samples that never switch before p = 1 (T > 1, |f| = 0, NaN). */
+/** Largest threshold with a code of its own; T = 2 is 2 * PO_CODE_ONE. */
+#define PO_T_MAX        2.0
+
+/** Code of samples that never switch before p = 1 at any softness (T > 2, |f| = 0, NaN). */
 #define PO_CODE_NEVER   65535
 
 #define PO_NB_CODES     65536
@@ -88,7 +93,7 @@ typedef struct POPolarParams {
 
 /**
  * How thresholds become codes. Linear timing: code = ceil(T * PO_CODE_ONE),
- * PO_CODE_NEVER above T = 1. Area timing orders all thresholds, so it first
+ * PO_CODE_NEVER above T = PO_T_MAX. Area timing orders all thresholds, so it first
  * spreads [0, inf] over the codes with T / (1 + T), then ranks them.
  */
 enum POCodeMap {

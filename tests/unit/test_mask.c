@@ -131,7 +131,7 @@ START_TEST(test_centre_off_frame)
 {
     /* centre left of and above the frame: every T is positive and grows
      * away from the centre along the row */
-    POPolarParams pp = { .x0 = -30, .y0 = -12.5, .radius = 64 };
+    POPolarParams pp = { .x0 = -30, .y0 = -12.5, .radius = 40 };
     float *absf = sample("circle", 64, 48);
     POMask m;
 
@@ -143,7 +143,7 @@ START_TEST(test_centre_off_frame)
         for (int x = 1; x < 64; x++)
             ck_assert_uint_ge(row[x], row[x - 1]);
     }
-    /* the far corner is at r = hypot(93, 59.5) > 64: never before p = 1 */
+    /* the far corner is at r = hypot(93, 59.5) > 2 * 40: beyond any soft edge */
     ck_assert_uint_eq(m.codes[47 * 64 + 63], PO_CODE_NEVER);
     ff_polaroverture_mask_free(&m);
     av_free(absf);
@@ -182,7 +182,9 @@ START_TEST(test_codes)
     ck_assert_uint_eq(ff_polaroverture_code(0), 0);
     ck_assert_uint_eq(ff_polaroverture_code(-1), 0);
     ck_assert_uint_eq(ff_polaroverture_code(1), PO_CODE_ONE);
-    ck_assert_uint_eq(ff_polaroverture_code(1.0000001), PO_CODE_NEVER);
+    ck_assert_uint_eq(ff_polaroverture_code(1.0000001), PO_CODE_ONE + 1);
+    ck_assert_uint_eq(ff_polaroverture_code(PO_T_MAX), 2 * PO_CODE_ONE);
+    ck_assert_uint_eq(ff_polaroverture_code(PO_T_MAX * 1.0000001), PO_CODE_NEVER);
     ck_assert_uint_eq(ff_polaroverture_code(NAN), PO_CODE_NEVER);
     ck_assert_uint_eq(ff_polaroverture_code(INFINITY), PO_CODE_NEVER);
     /* the paper's p = k/8 are whole codes, so T = k/8 switches exactly at k/8 */
@@ -274,7 +276,7 @@ END_TEST
 START_TEST(test_linear_final_jump)
 {
     /* the contrast case: linear timing of cos leaves the rays near its
-     * zeros for p = 1, where they all switch at once */
+     * zeros (T > 1) for p = 1, where they all switch at once */
     POPolarParams pp = { .x0 = 79.5, .y0 = 44.5, .radius = 160 };
     float *absf = sample("cos", 160, 90);
     POMask m;
@@ -283,7 +285,7 @@ START_TEST(test_linear_final_jump)
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 160, 90), 0);
     ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
     for (int i = 0; i < 160 * 90; i++)
-        never += m.codes[i] == PO_CODE_NEVER;
+        never += m.codes[i] > PO_CODE_ONE;
     ck_assert_int_gt(never, 160 * 90 / 20);
     ff_polaroverture_mask_free(&m);
     av_free(absf);
