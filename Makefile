@@ -140,3 +140,12 @@ help:
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
 	@echo "make install         install ffmpeg and ffprobe under PREFIX=$(PREFIX)"
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
+
+# --- benchmarks (not tests: they print a table and assert nothing) ---
+
+.PHONY: bench bench-doc
+bench: ffmpeg
+	@tools/bench/run-bench $(BUILDDIR)
+
+bench-doc: ffmpeg
+	@tools/bench/run-bench $(BUILDDIR) doc/benchmarks.md

@@ -27,17 +27,46 @@
 #define PO_WEIGHT_BITS  15
 #define PO_WEIGHT_ONE   (1 << PO_WEIGHT_BITS)
 
+/**
+ * A soft edge as integer arithmetic on the codes, the same in C and SIMD:
+ * B's weight is smoothstep((k - code) / d), i.e. smoothstep((q (1 + s) - T) / s)
+ * with k = q (1 + s) and d = s in code units; invert gives 1 - that.
+ */
+typedef struct PORamp {
+    int k;              ///< code at which the weight reaches 0
+    unsigned d;         ///< ramp width in codes, 1 .. 65535
+    unsigned m;         ///< (2^32 - 1) / d: the ramp position in Q15 is (u * m) >> 17
+    int invert;
+} PORamp;
+
+static inline unsigned ff_polaroverture_ramp_weight(const PORamp *r, unsigned code)
+{
+    int u = r->k - (int)code;
+    unsigned x, x2, w;
+
+    u = u < 0 ? 0 : u > (int)r->d ? (int)r->d : u;
+    x  = ((uint32_t)u * r->m) >> 17;                                 /* Q15, 0..32767 */
+    x2 = (x * x + (1 << 14)) >> 15;
+    w  = (x2 * (3 * PO_WEIGHT_ONE - 2 * x) + (1 << 14)) >> 15;     /* 3x^2 - 2x^3, 0..32768 */
+    return r->invert ? PO_WEIGHT_ONE - w : w;
+}
+
 typedef struct PolarOvertureDSPContext {
     /**
-     * dst[x] = A and B mixed by weights[codes[x]], rounded to nearest.
-     * Samples are 1 byte for depth 8, else 2 bytes; width is in samples.
+     * A soft edge: dst[x] = A and B mixed by ff_polaroverture_ramp_weight(codes[x]),
+     * rounded to nearest. Samples are 1 byte for depth 8, else 2 bytes;
+     * width is in samples.
      */
-    void (*blend_codes)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                        const uint16_t *codes, const uint16_t *weights,
-                        int width);
-    /** The same with one weight for the whole row (0 < weight < PO_WEIGHT_ONE). */
+    void (*blend_ramp)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                       const uint16_t *codes, const PORamp *ramp, int width);
+    /** One weight for the whole row (0 < weight < PO_WEIGHT_ONE). */
     void (*blend_uniform)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
                           unsigned weight, int width);
+    /** A hard edge: dst[x] = codes[x] < cut ? b[x] : a[x]. */
+    void (*select_codes)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                         const uint16_t *codes, unsigned cut, int width);
 } PolarOvertureDSPContext;
+
+void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp, int depth);
 
 #endif /* AVFILTER_POLAROVERTURE_H */

@@ -88,8 +88,11 @@ typedef struct PolarOvertureContext {
     int plane_mask[4];          ///< index into masks[] of each plane
     int nb_masks;
     POMask masks[2];            ///< full resolution, subsampled chroma
-    uint16_t *weights;          ///< per frame: code -> weight of B
+    PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
+    int hard;                   ///< per frame: a hard switch at hard_cut
+    unsigned hard_cut;          ///< codes below it show B (A if hard_swap)
+    int hard_swap;
 
     /* timeline, all in the output time base */
     enum Phase phase;
@@ -257,7 +260,6 @@ static av_cold void uninit(AVFilterContext *ctx)
     free_masks(s->masks);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
-    av_freep(&s->weights);
     av_frame_free(&s->main_pending);
     av_frame_free(&s->main_last);
     av_frame_free(&s->second_cur);
@@ -390,8 +392,6 @@ static int config_output(AVFilterLink *outlink)
 
     if (!s->absf && !(s->absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*s->absf))))
         return AVERROR(ENOMEM);
-    if (!s->weights && !(s->weights = av_malloc_array(PO_NB_CODES, sizeof(*s->weights))))
-        return AVERROR(ENOMEM);
     free_masks(s->masks);
     if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
         return ret;
@@ -422,64 +422,78 @@ static double ease(int easing, double p)
     }
 }
 
-/** B's weight of a sample of threshold t at eased progress q, 0..1. */
-static double shape_weight(double q, double t, double softness)
+/** Classify tiles by their extreme codes under a hard cut. */
+static void classify_hard(PolarOvertureContext *s)
 {
-    double x;
+    const int32_t below = s->hard_swap ? 0 : PO_WEIGHT_ONE;
 
-    if (softness <= 0)
-        return t <= q;
-    x = av_clipd((q * (1 + softness) - t) / softness, 0, 1);
-    return x * x * (3 - 2 * x);
+    for (int i = 0; i < s->nb_masks; i++) {
+        const POMask *m = &s->masks[i];
+        for (int k = 0; k < m->tiles_x * m->tiles_y; k++)
+            s->tile_weight[i][k] = m->tile_max[k] <  s->hard_cut ? below :
+                                   m->tile_min[k] >= s->hard_cut ? PO_WEIGHT_ONE - below : -1;
+    }
 }
 
-/** Fill the weight table and tile classes for time t of the transition. */
+/** Set up the soft edge at eased progress q and classify the tiles. */
+static void set_soft(PolarOvertureContext *s, double q)
+{
+    PORamp *r = &s->ramp;
+
+    r->d = av_clip(lrint(s->softness * PO_CODE_ONE), 1, PO_CODE_NEVER);
+    r->k = lrint(q * (1 + s->softness) * PO_CODE_ONE);
+    r->m = UINT32_MAX / r->d;
+    r->invert = s->invert;
+
+    /* uniform tiles lie wholly on a plateau of the ramp: at or past its
+     * end (weight 0) or before its start (full weight) */
+    for (int i = 0; i < s->nb_masks; i++) {
+        const POMask *m = &s->masks[i];
+        const int32_t none = r->invert ? PO_WEIGHT_ONE : 0;
+        for (int k = 0; k < m->tiles_x * m->tiles_y; k++)
+            s->tile_weight[i][k] = m->tile_min[k] >= r->k ? none :
+                                   m->tile_max[k] <= r->k - (int)r->d ? PO_WEIGHT_ONE - none : -1;
+    }
+}
+
+/** Set up the edge and the tile classes for time t of the transition. */
 static void set_progress(PolarOvertureContext *s, int64_t t)
 {
     double p = (double)t * s->progress_step.num / s->progress_step.den;
 
+    s->hard = 1;
+    s->hard_swap = 0;
     if (t <= 0 || t >= s->duration_pts) {
         /* the paper's first and last frames: all A, all B */
-        int w = t <= 0 ? 0 : PO_WEIGHT_ONE;
-        for (int c = 0; c < PO_NB_CODES; c++)
-            s->weights[c] = w;
+        s->hard_cut = t <= 0 ? 0 : PO_NB_CODES;
     } else if (s->transition == TRANSITION_FADE) {
         int w = lrint(ease(s->easing, p) * PO_WEIGHT_ONE);
-        for (int c = 0; c < PO_NB_CODES; c++)
-            s->weights[c] = w;
-    } else if (s->softness <= 0 && s->easing == EASING_LINEAR) {
-        /* exact: T <= p is code <= floor(p * PO_CODE_ONE); inverted, B where
-         * T > 1 - p, i.e. code > PO_CODE_ONE - ceil(p * PO_CODE_ONE) */
+        for (int i = 0; i < s->nb_masks; i++)
+            for (int k = 0; k < s->masks[i].tiles_x * s->masks[i].tiles_y; k++)
+                s->tile_weight[i][k] = w;
+        s->hard = 0;
+        return;
+    } else if (s->softness <= 0) {
+        /* B where T <= q, i.e. code < floor(q * PO_CODE_ONE) + 1; inverted,
+         * A there. Without easing q = p (or 1 - p) is taken exactly from the
+         * timestamps, so that p = k / n switches exactly at T = k / n. */
         int64_t num = (int64_t)s->progress_step.num * PO_CODE_ONE;
-        int64_t cut = s->invert ?
-            PO_CODE_ONE - av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_UP) + 1 :
-            av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_DOWN) + 1;
-        int below = s->invert ? 0 : PO_WEIGHT_ONE;
+        int64_t code;
 
-        cut = av_clip64(cut, 0, PO_NB_CODES);
-        for (int c = 0; c < cut; c++)
-            s->weights[c] = below;
-        for (int c = cut; c < PO_NB_CODES; c++)
-            s->weights[c] = PO_WEIGHT_ONE - below;
+        if (s->easing != EASING_LINEAR)
+            code = floor(ease(s->easing, s->invert ? 1 - p : p) * PO_CODE_ONE);
+        else if (s->invert)
+            code = PO_CODE_ONE - av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_UP);
+        else
+            code = av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_DOWN);
+        s->hard_cut  = av_clip64(code + 1, 0, PO_NB_CODES);
+        s->hard_swap = s->invert;
     } else {
-        double q = ease(s->easing, s->invert ? 1 - p : p);
-        for (int c = 0; c < PO_NB_CODES; c++) {
-            double tc = c == PO_CODE_NEVER ? INFINITY : (double)c / PO_CODE_ONE;
-            double w = shape_weight(q, tc, s->softness);
-            s->weights[c] = lrint((s->invert ? 1 - w : w) * PO_WEIGHT_ONE);
-        }
+        set_soft(s, ease(s->easing, s->invert ? 1 - p : p));
+        s->hard = 0;
+        return;
     }
-
-    /* weights are monotonic in the code, so a tile whose extreme codes get
-     * the same weight is uniform */
-    for (int i = 0; i < s->nb_masks; i++) {
-        const POMask *m = &s->masks[i];
-        for (int k = 0; k < m->tiles_x * m->tiles_y; k++) {
-            unsigned lo = s->weights[m->tile_min[k]];
-            unsigned hi = s->weights[m->tile_max[k]];
-            s->tile_weight[i][k] = lo == hi ? (int32_t)lo : -1;
-        }
-    }
+    classify_hard(s);
 }
 
 typedef struct ThreadData {
@@ -519,9 +533,13 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
                     memcpy(dst + x0 * bps, a + x0 * bps, n * bps);
                 else if (w == PO_WEIGHT_ONE)
                     memcpy(dst + x0 * bps, b + x0 * bps, n * bps);
+                else if (w < 0 && s->hard)
+                    s->dsp.select_codes(dst + x0 * bps, (s->hard_swap ? b : a) + x0 * bps,
+                                        (s->hard_swap ? a : b) + x0 * bps,
+                                        codes + x0, s->hard_cut, n);
                 else if (w < 0)
-                    s->dsp.blend_codes(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
-                                       codes + x0, s->weights, n);
+                    s->dsp.blend_ramp(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
+                                      codes + x0, &s->ramp, n);
                 else
                     s->dsp.blend_uniform(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
                                          w, n);

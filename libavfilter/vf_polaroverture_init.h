@@ -30,25 +30,23 @@
 #define PO_MIX(a, b, w) \
     (((a) * (PO_WEIGHT_ONE - (w)) + (b) * (w) + PO_WEIGHT_ONE / 2) >> PO_WEIGHT_BITS)
 
-static void blend_codes_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                            const uint16_t *codes, const uint16_t *weights,
-                            int width)
+static void blend_ramp_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                           const uint16_t *codes, const PORamp *ramp, int width)
 {
     for (int x = 0; x < width; x++) {
-        unsigned w = weights[codes[x]];
+        unsigned w = ff_polaroverture_ramp_weight(ramp, codes[x]);
         dst[x] = PO_MIX(a[x], b[x], w);
     }
 }
 
-static void blend_codes_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                             const uint16_t *codes, const uint16_t *weights,
-                             int width)
+static void blend_ramp_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
+                            const uint16_t *codes, const PORamp *ramp, int width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
 
     for (int x = 0; x < width; x++) {
-        unsigned w = weights[codes[x]];
+        unsigned w = ff_polaroverture_ramp_weight(ramp, codes[x]);
         dst[x] = PO_MIX((unsigned)a[x], (unsigned)b[x], w);
     }
 }
@@ -70,16 +68,39 @@ static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *
         dst[x] = PO_MIX((unsigned)a[x], (unsigned)b[x], weight);
 }
 
+static void select_codes_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                             const uint16_t *codes, unsigned cut, int width)
+{
+    for (int x = 0; x < width; x++)
+        dst[x] = codes[x] < cut ? b[x] : a[x];
+}
+
+static void select_codes_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
+                              const uint16_t *codes, unsigned cut, int width)
+{
+    uint16_t *dst = (uint16_t *)ddst;
+    const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
+
+    for (int x = 0; x < width; x++)
+        dst[x] = codes[x] < cut ? b[x] : a[x];
+}
+
 static av_unused void ff_polaroverture_dsp_init(PolarOvertureDSPContext *dsp,
                                                 int depth)
 {
     if (depth > 8) {
-        dsp->blend_codes   = blend_codes_16_c;
+        dsp->blend_ramp    = blend_ramp_16_c;
         dsp->blend_uniform = blend_uniform_16_c;
+        dsp->select_codes  = select_codes_16_c;
     } else {
-        dsp->blend_codes   = blend_codes_8_c;
+        dsp->blend_ramp    = blend_ramp_8_c;
         dsp->blend_uniform = blend_uniform_8_c;
+        dsp->select_codes  = select_codes_8_c;
     }
+
+#if ARCH_X86 && HAVE_X86ASM
+    ff_polaroverture_dsp_init_x86(dsp, depth);
+#endif
 }
 
 #endif /* AVFILTER_POLAROVERTURE_INIT_H */

@@ -1,6 +1,8 @@
 /*
- * Unit tests of the polaroverture pixel kernels (vf_polaroverture_init.h)
- * against a naive per-sample mix computed in double precision.
+ * Unit tests of the polaroverture pixel kernels: the C references of
+ * vf_polaroverture_init.h against a naive per-sample mix computed in double
+ * precision, and every SIMD version against the C references, bit for bit,
+ * as FFmpeg's checkasm does.
  */
 
 #include <check.h>
@@ -8,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libavutil/common.h"
+#include "libavutil/cpu.h"
 #include "libavfilter/polaroverture_mask.h"
 #include "libavfilter/vf_polaroverture_init.h"
 
@@ -33,27 +37,56 @@ static void fill(uint16_t *p, int n, int depth)
         p[i] = rnd() & ((1 << depth) - 1);
 }
 
-START_TEST(test_blend_codes)
+static PORamp make_ramp(int k, unsigned d, int invert)
+{
+    return (PORamp){ .k = k, .d = d, .m = UINT32_MAX / d, .invert = invert };
+}
+
+START_TEST(test_ramp_weight)
+{
+    /* the fixed-point ramp follows smoothstep((k - code) / d) within 3 in
+     * 32768, and is exactly 0 and PO_WEIGHT_ONE on its plateaus, which is
+     * what the filter's tile classes rely on */
+    for (int iter = 0; iter < 200; iter++) {
+        unsigned d = 1 + rnd() % 32760;
+        int k = rnd() % 70000;
+        int invert = rnd() & 1;
+        PORamp r = make_ramp(k, d, invert);
+
+        for (unsigned c = 0; c < 65536; c += 1 + rnd() % 97) {
+            double u = av_clipd((k - (double)c) / d, 0, 1);
+            double want = u * u * (3 - 2 * u) * PO_WEIGHT_ONE;
+            unsigned got = ff_polaroverture_ramp_weight(&r, c);
+            if (invert)
+                want = PO_WEIGHT_ONE - want;
+            ck_assert_msg(fabs(got - want) <= 3, "k %d d %u code %u: %u, want %.1f", k, d, c, got, want);
+            if ((int)c >= k)
+                ck_assert_uint_eq(got, invert ? PO_WEIGHT_ONE : 0);
+            if ((int)c <= k - (int)d)
+                ck_assert_uint_eq(got, invert ? 0 : PO_WEIGHT_ONE);
+        }
+    }
+}
+END_TEST
+
+START_TEST(test_blend_ramp)
 {
     const int depth = 8 + _i;
     PolarOvertureDSPContext dsp;
-    uint16_t *weights = malloc(PO_NB_CODES * sizeof(*weights));
     uint16_t codes[MAX_WIDTH], a16[MAX_WIDTH + 2], b16[MAX_WIDTH + 2], d16[MAX_WIDTH + 2];
     uint8_t a8[MAX_WIDTH + 2], b8[MAX_WIDTH + 2], d8[MAX_WIDTH + 2];
 
-    ck_assert_ptr_nonnull(weights);
+    av_force_cpu_flags(0);
     ff_polaroverture_dsp_init(&dsp, depth);
-    for (int c = 0; c < PO_NB_CODES; c++)
-        weights[c] = rnd() % (PO_WEIGHT_ONE + 1);
-    weights[0] = 0;
-    weights[1] = PO_WEIGHT_ONE;
+    av_force_cpu_flags(-1);
 
     for (int iter = 0; iter < 200; iter++) {
         int width = 1 + rnd() % MAX_WIDTH;
         int off = rnd() & 1; /* unaligned rows too */
+        PORamp r = make_ramp(rnd() % 40000, 1 + rnd() % 20000, rnd() & 1);
 
         for (int x = 0; x < width; x++)
-            codes[x] = rnd() % 7 == 0 ? rnd() & 1 : rnd() & 0xffff;
+            codes[x] = rnd() % 7 == 0 ? 65535 : rnd() % 40000;
         fill(a16, MAX_WIDTH + 2, depth);
         fill(b16, MAX_WIDTH + 2, depth);
         memset(d16, 0xaa, sizeof(d16));
@@ -64,15 +97,15 @@ START_TEST(test_blend_codes)
         }
 
         if (depth == 8)
-            dsp.blend_codes(d8 + off, a8 + off, b8 + off, codes, weights, width);
+            dsp.blend_ramp(d8 + off, a8 + off, b8 + off, codes, &r, width);
         else
-            dsp.blend_codes((uint8_t *)(d16 + off), (uint8_t *)(a16 + off),
-                            (uint8_t *)(b16 + off), codes, weights, width);
+            dsp.blend_ramp((uint8_t *)(d16 + off), (uint8_t *)(a16 + off),
+                           (uint8_t *)(b16 + off), codes, &r, width);
 
         for (int x = 0; x < width; x++) {
             unsigned want = naive_mix(depth == 8 ? a8[x + off] : a16[x + off],
                                       depth == 8 ? b8[x + off] : b16[x + off],
-                                      weights[codes[x]]);
+                                      ff_polaroverture_ramp_weight(&r, codes[x]));
             unsigned got = depth == 8 ? d8[x + off] : d16[x + off];
             ck_assert_msg(got == want, "depth %d width %d x %d: got %u want %u",
                           depth, width, x, got, want);
@@ -83,7 +116,6 @@ START_TEST(test_blend_codes)
         else
             ck_assert_uint_eq(d16[width + off], 0xaaaa);
     }
-    free(weights);
 }
 END_TEST
 
@@ -94,7 +126,9 @@ START_TEST(test_blend_uniform)
     uint16_t a16[MAX_WIDTH], b16[MAX_WIDTH], d16[MAX_WIDTH + 1];
     uint8_t a8[MAX_WIDTH], b8[MAX_WIDTH], d8[MAX_WIDTH + 1];
 
+    av_force_cpu_flags(0);
     ff_polaroverture_dsp_init(&dsp, depth);
+    av_force_cpu_flags(-1);
     for (int iter = 0; iter < 200; iter++) {
         int width = 1 + rnd() % MAX_WIDTH;
         unsigned w = 1 + rnd() % (PO_WEIGHT_ONE - 1);
@@ -125,20 +159,135 @@ START_TEST(test_extremes_16bit)
 {
     /* full-scale 16-bit samples must not overflow the 32-bit mix */
     PolarOvertureDSPContext dsp;
-    uint16_t weights[PO_NB_CODES];
-    uint16_t a[4] = { 65535, 0, 65535, 65535 }, b[4] = { 0, 65535, 65535, 65535 };
-    uint16_t codes[4] = { 0, 1, 2, 3 }, d[4];
+    PORamp r = make_ramp(2, 2, 0);  /* weights 1, 1/2, 0 for codes 0, 1, 2 */
+    uint16_t a[4] = { 0, 65535, 0, 65535 }, b[4] = { 65535, 0, 65535, 65535 };
+    uint16_t codes[4] = { 0, 1, 2, 65535 }, d[4];
 
     ff_polaroverture_dsp_init(&dsp, 16);
-    weights[0] = PO_WEIGHT_ONE / 2;
-    weights[1] = PO_WEIGHT_ONE - 1;
-    weights[2] = PO_WEIGHT_ONE;
-    weights[3] = 0;
-    dsp.blend_codes((uint8_t *)d, (uint8_t *)a, (uint8_t *)b, codes, weights, 4);
-    ck_assert_uint_eq(d[0], 32768);
-    ck_assert_uint_eq(d[1], naive_mix(0, 65535, PO_WEIGHT_ONE - 1));
-    ck_assert_uint_eq(d[2], 65535);
+    dsp.blend_ramp((uint8_t *)d, (uint8_t *)a, (uint8_t *)b, codes, &r, 4);
+    ck_assert_uint_eq(d[0], 65535);
+    ck_assert_uint_eq(d[1], naive_mix(65535, 0, ff_polaroverture_ramp_weight(&r, 1)));
+    ck_assert_uint_eq(d[2], 0);
     ck_assert_uint_eq(d[3], 65535);
+    dsp.blend_uniform((uint8_t *)d, (uint8_t *)a, (uint8_t *)b, PO_WEIGHT_ONE - 1, 4);
+    ck_assert_uint_eq(d[0], naive_mix(0, 65535, PO_WEIGHT_ONE - 1));
+    ck_assert_uint_eq(d[1], naive_mix(65535, 0, PO_WEIGHT_ONE - 1));
+}
+END_TEST
+
+START_TEST(test_select_codes)
+{
+    const int depth = 8 + _i;
+    PolarOvertureDSPContext dsp;
+    uint16_t codes[MAX_WIDTH], a16[MAX_WIDTH], b16[MAX_WIDTH], d16[MAX_WIDTH + 1];
+    uint8_t a8[MAX_WIDTH], b8[MAX_WIDTH], d8[MAX_WIDTH + 1];
+
+    av_force_cpu_flags(0);
+    ff_polaroverture_dsp_init(&dsp, depth);
+    av_force_cpu_flags(-1);
+    for (int iter = 0; iter < 200; iter++) {
+        int width = 1 + rnd() % MAX_WIDTH;
+        unsigned cut = 1 + rnd() % 65535;
+
+        for (int x = 0; x < width; x++)
+            codes[x] = rnd() % 5 == 0 ? cut - 1 + rnd() % 2 : rnd() & 0xffff;
+        fill(a16, MAX_WIDTH, depth);
+        fill(b16, MAX_WIDTH, depth);
+        for (int x = 0; x < MAX_WIDTH; x++) {
+            a8[x] = a16[x];
+            b8[x] = b16[x];
+        }
+        memset(d8, 0x33, sizeof(d8));
+        memset(d16, 0x33, sizeof(d16));
+        if (depth == 8)
+            dsp.select_codes(d8, a8, b8, codes, cut, width);
+        else
+            dsp.select_codes((uint8_t *)d16, (uint8_t *)a16, (uint8_t *)b16, codes, cut, width);
+        for (int x = 0; x < width; x++) {
+            unsigned want = codes[x] < cut ? (depth == 8 ? b8[x] : b16[x])
+                                           : (depth == 8 ? a8[x] : a16[x]);
+            ck_assert_uint_eq(depth == 8 ? d8[x] : d16[x], want);
+        }
+        ck_assert_uint_eq(depth == 8 ? d8[width] : d16[width], depth == 8 ? 0x33 : 0x3333);
+    }
+}
+END_TEST
+
+/* CPU flag sets the SIMD comparison runs under; the machine's own flags
+ * decide which of them reach SIMD code */
+static const int cpu_sets[] = { AV_CPU_FLAG_SSE2, AV_CPU_FLAG_SSE2 | AV_CPU_FLAG_SSSE3 |
+                                AV_CPU_FLAG_SSE4 | AV_CPU_FLAG_AVX | AV_CPU_FLAG_AVX2, -1 };
+
+/* every kernel of the DSP context against the C reference, bit for bit */
+START_TEST(test_simd_matches_c)
+{
+    const int depth = 8 + _i % 9;
+    const int flags = cpu_sets[_i / 9];
+    PolarOvertureDSPContext c, simd;
+    uint16_t codes[MAX_WIDTH + 64], a[MAX_WIDTH + 64], b[MAX_WIDTH + 64];
+    uint16_t dc[MAX_WIDTH + 64], ds[MAX_WIDTH + 64];
+
+    av_force_cpu_flags(0);
+    ff_polaroverture_dsp_init(&c, depth);
+    av_force_cpu_flags(flags & av_get_cpu_flags());
+    ff_polaroverture_dsp_init(&simd, depth);
+    av_force_cpu_flags(-1);
+
+    for (int iter = 0; iter < 300; iter++) {
+        int width = 1 + rnd() % MAX_WIDTH;
+        int off = rnd() % 33;            /* any alignment */
+        unsigned cut = 1 + rnd() % 65535;
+        unsigned w = 1 + rnd() % (PO_WEIGHT_ONE - 1);
+        PORamp r = make_ramp(rnd() % 70000, 1 + rnd() % 65535, rnd() & 1);
+        int bytes = depth > 8 ? 2 : 1;
+        uint8_t *pa = (uint8_t *)a + off * bytes, *pb = (uint8_t *)b + off * bytes;
+
+        for (int x = 0; x < MAX_WIDTH + 64; x++)
+            codes[x] = rnd() & 0xffff;
+        fill(a, MAX_WIDTH + 64, depth);
+        fill(b, MAX_WIDTH + 64, depth);
+        if (depth == 8)     /* full-range bytes for 8 bit */
+            for (int x = 0; x < MAX_WIDTH + 64; x++) {
+                a[x] = rnd();
+                b[x] = rnd();
+            }
+
+#define COMPARE(call_c, call_simd, what) do {                                   \
+            memset(dc, 0x5a, sizeof(dc));                                       \
+            memset(ds, 0x5a, sizeof(ds));                                       \
+            call_c;                                                             \
+            call_simd;                                                          \
+            ck_assert_msg(!memcmp(dc, ds, sizeof(dc)),                          \
+                          "%s differs from C: depth %d width %d offset %d flags %#x", \
+                          what, depth, width, off, flags);                      \
+        } while (0)
+        COMPARE(c.blend_ramp((uint8_t *)dc + off * bytes, pa, pb, codes + off, &r, width),
+                simd.blend_ramp((uint8_t *)ds + off * bytes, pa, pb, codes + off, &r, width),
+                "blend_ramp");
+        COMPARE(c.blend_uniform((uint8_t *)dc + off * bytes, pa, pb, w, width),
+                simd.blend_uniform((uint8_t *)ds + off * bytes, pa, pb, w, width),
+                "blend_uniform");
+        COMPARE(c.select_codes((uint8_t *)dc + off * bytes, pa, pb, codes + off, cut, width),
+                simd.select_codes((uint8_t *)ds + off * bytes, pa, pb, codes + off, cut, width),
+                "select_codes");
+    }
+}
+END_TEST
+
+START_TEST(test_simd_in_use)
+{
+    /* on a machine with AVX2 the SIMD kernels are really the ones chosen */
+    PolarOvertureDSPContext dsp;
+
+    if (!(av_get_cpu_flags() & AV_CPU_FLAG_AVX2))
+        return;
+    ff_polaroverture_dsp_init(&dsp, 8);
+    ck_assert_ptr_ne((void *)dsp.blend_ramp, (void *)blend_ramp_8_c);
+    ck_assert_ptr_ne((void *)dsp.select_codes, (void *)select_codes_8_c);
+    av_force_cpu_flags(0);
+    ff_polaroverture_dsp_init(&dsp, 8);
+    av_force_cpu_flags(-1);
+    ck_assert_ptr_eq((void *)dsp.blend_ramp, (void *)blend_ramp_8_c);
 }
 END_TEST
 
@@ -150,9 +299,13 @@ int main(void)
     int failed;
 
     /* every depth from 8 to 16 bits */
-    tcase_add_loop_test(tc, test_blend_codes, 0, 9);
+    tcase_add_test(tc, test_ramp_weight);
+    tcase_add_loop_test(tc, test_blend_ramp, 0, 9);
     tcase_add_loop_test(tc, test_blend_uniform, 0, 9);
     tcase_add_test(tc, test_extremes_16bit);
+    tcase_add_loop_test(tc, test_select_codes, 0, 9);
+    tcase_add_loop_test(tc, test_simd_matches_c, 0, 9 * 3);
+    tcase_add_test(tc, test_simd_in_use);
     suite_add_tcase(s, tc);
 
     sr = srunner_create(s);

@@ -1,0 +1,176 @@
+/*
+ * In-process benchmark of polaroverture, run by "make bench": the median
+ * per-frame time of the filter on identical inputs next to the memcpy of one
+ * output frame (the floor), and the mask initialisation time.
+ *
+ *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS
+ *   bench_filter memcpy BYTES ITERATIONS
+ *
+ * Prints one line: "frame_ms init_ms" or "memcpy_ms".
+ */
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "libavfilter/avfilter.h"
+#include "libavfilter/buffersink.h"
+#include "libavfilter/buffersrc.h"
+#include "libavutil/cpu.h"
+#include "libavutil/frame.h"
+#include "libavutil/mem.h"
+#include "libavutil/pixdesc.h"
+#include "libavutil/time.h"
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, n, sizeof(*v), cmp_double);
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+static void die(const char *what, int err)
+{
+    fprintf(stderr, "bench_filter: %s: %s\n", what, av_err2str(err));
+    exit(1);
+}
+
+static AVFrame *make_frame(int w, int h, enum AVPixelFormat fmt, unsigned seed)
+{
+    const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(fmt);
+    AVFrame *f = av_frame_alloc();
+    int ret;
+
+    if (!f)
+        die("frame", AVERROR(ENOMEM));
+    f->width = w;
+    f->height = h;
+    f->format = fmt;
+    if ((ret = av_frame_get_buffer(f, 0)) < 0)
+        die("frame buffer", ret);
+    for (int p = 0; p < 4 && f->data[p]; p++) {
+        int ph = p == 1 || p == 2 ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
+        for (int y = 0; y < ph; y++)
+            for (int x = 0; x < f->linesize[p]; x++) {
+                seed = seed * 1664525u + 1013904223u;
+                f->data[p][y * f->linesize[p] + x] = seed >> 24;
+            }
+    }
+    /* keep 9-16 bit samples within their depth */
+    if (desc->comp[0].depth > 8 && desc->comp[0].depth < 16)
+        for (int p = 0; p < 4 && f->data[p]; p++)
+            for (int i = 0; i < f->linesize[p] * (p == 1 || p == 2 ?
+                     AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h) / 2; i++)
+                ((uint16_t *)f->data[p])[i] &= (1 << desc->comp[0].depth) - 1;
+    return f;
+}
+
+int main(int argc, char **argv)
+{
+    AVFilterGraph *graph;
+    AVFilterContext *src[2], *sink, *po;
+    AVFrame *in[2], *out;
+    char args[256];
+    double *times, init_ms;
+    int w, h, threads, iters, ret;
+    enum AVPixelFormat fmt;
+    int64_t t0;
+
+    /* BENCH_CPUFLAGS=0 measures the C kernels */
+    if (getenv("BENCH_CPUFLAGS"))
+        av_force_cpu_flags(strtol(getenv("BENCH_CPUFLAGS"), NULL, 0));
+
+    if (argc == 4 && !strcmp(argv[1], "memcpy")) {
+        size_t n = strtoul(argv[2], NULL, 10);
+        uint8_t *a = av_malloc(n), *b = av_malloc(n);
+        iters = atoi(argv[3]);
+        times = av_malloc_array(iters, sizeof(*times));
+        if (!a || !b || !times)
+            die("memcpy buffers", AVERROR(ENOMEM));
+        memset(a, 1, n);
+        memset(b, 2, n);
+        for (int i = 0; i < iters; i++) {
+            t0 = av_gettime_relative();
+            memcpy(i & 1 ? a : b, i & 1 ? b : a, n);
+            times[i] = (av_gettime_relative() - t0) / 1000.0;
+        }
+        printf("%.4f\n", median(times, iters));
+        return 0;
+    }
+    if (argc != 7) {
+        fprintf(stderr, "usage: see the comment at the top of bench_filter.c\n");
+        return 2;
+    }
+    w = atoi(argv[1]);
+    h = atoi(argv[2]);
+    fmt = av_get_pix_fmt(argv[3]);
+    threads = atoi(argv[4]);
+    iters = atoi(argv[5]);
+    if (fmt == AV_PIX_FMT_NONE || w <= 0 || h <= 0 || iters <= 0)
+        die("arguments", AVERROR(EINVAL));
+
+    graph = avfilter_graph_alloc();
+    if (!graph)
+        die("graph", AVERROR(ENOMEM));
+    graph->nb_threads = threads;
+    snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=1/1000:pixel_aspect=1/1",
+             w, h, fmt);
+    for (int i = 0; i < 2; i++)
+        if ((ret = avfilter_graph_create_filter(&src[i], avfilter_get_by_name("buffer"),
+                                                i ? "second" : "main", args, NULL, graph)) < 0)
+            die("buffer", ret);
+    if ((ret = avfilter_graph_create_filter(&sink, avfilter_get_by_name("buffersink"),
+                                            "out", NULL, NULL, graph)) < 0)
+        die("buffersink", ret);
+    po = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("polaroverture"), "po");
+    if (!po)
+        die("polaroverture", AVERROR(ENOMEM));
+    if ((ret = avfilter_init_str(po, argv[6])) < 0)
+        die("polaroverture options", ret);
+    if ((ret = avfilter_link(src[0], 0, po, 0)) < 0 ||
+        (ret = avfilter_link(src[1], 0, po, 1)) < 0 ||
+        (ret = avfilter_link(po, 0, sink, 0)) < 0)
+        die("links", ret);
+    t0 = av_gettime_relative();
+    if ((ret = avfilter_graph_config(graph, NULL)) < 0)
+        die("configuration", ret);
+    init_ms = (av_gettime_relative() - t0) / 1000.0;
+
+    in[0] = make_frame(w, h, fmt, 1);
+    in[1] = make_frame(w, h, fmt, 2);
+    out = av_frame_alloc();
+    times = av_malloc_array(iters, sizeof(*times));
+    if (!out || !times)
+        die("frames", AVERROR(ENOMEM));
+
+    /* the first frames start the transition at pts 0; the measured ones sit
+     * at p = 0.5 (duration 100 s, one millisecond apart) */
+    for (int i = -1; i < iters; i++) {
+        int64_t pts = i < 0 ? 0 : 50000 + i;
+        t0 = av_gettime_relative();
+        for (int k = 0; k < 2; k++) {
+            in[k]->pts = pts;
+            in[k]->duration = 1;
+            if ((ret = av_buffersrc_add_frame_flags(src[k], in[k], AV_BUFFERSRC_FLAG_KEEP_REF)) < 0)
+                die("push", ret);
+        }
+        if ((ret = av_buffersink_get_frame(sink, out)) < 0)
+            die("pull", ret);
+        if (i >= 0)
+            times[i] = (av_gettime_relative() - t0) / 1000.0;
+        av_frame_unref(out);
+    }
+    printf("%.4f %.1f\n", median(times, iters), init_ms);
+
+    av_frame_free(&in[0]);
+    av_frame_free(&in[1]);
+    av_frame_free(&out);
+    av_free(times);
+    avfilter_graph_free(&graph);
+    return 0;
+}
