@@ -21,6 +21,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "libavutil/attributes.h"
 #include "libavutil/common.h"
 #include "libavutil/error.h"
 #include "libavutil/log.h"
@@ -66,28 +67,55 @@ int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx
     return ret;
 }
 
-void ff_polaroverture_curve_sample(float *absf, AVExpr *expr, double w, double h)
+/* The diamond angle of a direction: 0..4 over the turn, in quadrants of 1,
+ * monotonic in theta; (dx, dy) must not both be 0. */
+static inline double diamond(double dx, double dy)
+{
+    if (dy >= 0)
+        return dx >= 0 ? dy / (dx + dy) : 1 - dx / (dy - dx);
+    return dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
+}
+
+/* theta in (-pi, pi] of a diamond angle */
+static double diamond_theta(double d)
+{
+    int q = (int)floor(d);
+    double f = d - q, theta = (q & 3) * M_PI_2 + atan2(f, 1 - f);
+    return theta > M_PI ? theta - 2 * M_PI : theta;
+}
+
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w, double h)
 {
     double vars[3] = { 0, w, h };
 
     for (int i = 0; i <= PO_CURVE_STEPS; i++) {
         vars[0] = -M_PI + i * (2 * M_PI / PO_CURVE_STEPS);
-        absf[i] = fabs(av_expr_eval(expr, vars, NULL));
+        curve->theta[i] = fabs(av_expr_eval(expr, vars, NULL));
+        vars[0] = diamond_theta(4.0 * i / PO_CURVE_STEPS);
+        curve->dir[i] = fabs(av_expr_eval(expr, vars, NULL));
     }
 }
 
-double ff_polaroverture_curve_lookup(const float *absf, double theta)
+/* a table over one turn at position u in [0, PO_CURVE_STEPS] */
+static inline double table_lookup(const float *table, double u)
 {
-    double u = (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI));
-    int i = av_clip((int)floor(u), 0, PO_CURVE_STEPS - 1);
-    double frac = av_clipd(u - i, 0, 1);
-    double v0 = absf[i], v1 = absf[i + 1];
+    int i = (int)u;
+    double frac, v0, v1;
 
+    i = i < 0 ? 0 : i > PO_CURVE_STEPS - 1 ? PO_CURVE_STEPS - 1 : i;
+    frac = u - i;
+    v0 = table[i];
+    v1 = table[i + 1];
     /* Interpolating across a pole or an undefined sample would invent
      * values; take the nearest sample there instead. */
     if (!isfinite(v0) || !isfinite(v1))
         return frac < 0.5 ? v0 : v1;
     return v0 + (v1 - v0) * frac;
+}
+
+double ff_polaroverture_curve_lookup(const POCurve *curve, double theta)
+{
+    return table_lookup(curve->theta, (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI)));
 }
 
 /* angle in [-pi, pi) */
@@ -97,7 +125,7 @@ static double wrap_angle(double a)
     return (a < 0 ? a + 2 * M_PI : a) - M_PI;
 }
 
-int ff_polaroverture_spin_init(POSpinMap *sm, const float *absf, double spin)
+int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin)
 {
     sm->reach = av_malloc_array((size_t)PO_SPIN_THETAS * (PO_SPIN_STEPS + 1),
                                 sizeof(*sm->reach));
@@ -106,13 +134,13 @@ int ff_polaroverture_spin_init(POSpinMap *sm, const float *absf, double spin)
 
     for (int i = 0; i < PO_SPIN_THETAS; i++) {
         float *row = sm->reach + (size_t)i * (PO_SPIN_STEPS + 1);
-        double theta = -M_PI + i * (2 * M_PI / PO_SPIN_THETAS);
+        double theta = diamond_theta(4.0 * i / PO_SPIN_THETAS);
         double best = 0;
 
         row[0] = 0;
         for (int k = 1; k <= PO_SPIN_STEPS; k++) {
             double p = (double)k / PO_SPIN_STEPS;
-            double f = ff_polaroverture_curve_lookup(absf, wrap_angle(theta - spin * p));
+            double f = ff_polaroverture_curve_lookup(curve, wrap_angle(theta - spin * p));
             if (p * f > best)   /* false for NaN */
                 best = p * f;
             row[k] = best;
@@ -145,9 +173,9 @@ static double reveal_on_row(const float *row, double rho)
     return (lo + (rho - row[lo]) / (row[hi] - row[lo])) / PO_SPIN_STEPS;
 }
 
-double ff_polaroverture_spin_reveal(const POSpinMap *sm, double theta, double rho)
+double ff_polaroverture_spin_reveal(const POSpinMap *sm, double dir, double rho)
 {
-    double u = (wrap_angle(theta) + M_PI) * (PO_SPIN_THETAS / (2 * M_PI));
+    double u = dir * (PO_SPIN_THETAS / 4.0);
     int i = av_clip((int)floor(u), 0, PO_SPIN_THETAS - 1);
     double frac = av_clipd(u - i, 0, 1);
     double t0 = reveal_on_row(sm->reach + (size_t)i * (PO_SPIN_STEPS + 1), rho);
@@ -159,46 +187,73 @@ double ff_polaroverture_spin_reveal(const POSpinMap *sm, double theta, double rh
     return t0 + (t1 - t0) * frac;
 }
 
-double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
-                                  int x, int y)
+static av_always_inline double threshold(const POCurve *curve, const POPolarParams *pp,
+                                          double dx, double dy)
 {
-    /* Chroma samples sit where MPEG-2 and H.264 put them by default:
-     * left-sited horizontally, centred vertically. */
-    double dx = (double)x * (1 << pp->log2_sx) - pp->x0;
-    double dy = (y + 0.5) * (1 << pp->log2_sy) - 0.5 - pp->y0;
-    double theta = atan2(dy, dx);
-    double f;
+    double r = sqrt(dx * dx + dy * dy), d, f;
 
+    if (r == 0)     /* the centre itself: on every curve not zero there */
+        d = 0;
+    else
+        d = diamond(dx, dy);
     if (pp->half_angle) {
-        if (theta > M_PI_2)
-            theta -= M_PI;
-        else if (theta < -M_PI_2)
-            theta += M_PI;
+        /* the paper's atan(dy / dx): the opposite half-turn folded over */
+        if (d > 1 && d < 3)
+            d += 2;
+        if (d >= 4)
+            d -= 4;
     }
 
     if (pp->spin)
-        return ff_polaroverture_spin_reveal(pp->spin, theta, hypot(dx, dy) / pp->radius);
+        return ff_polaroverture_spin_reveal(pp->spin, d, r / pp->radius);
 
-    f = ff_polaroverture_curve_lookup(absf, theta);
+    f = table_lookup(curve->dir, d * (PO_CURVE_STEPS / 4.0));
     if (!(f > 0))
         return INFINITY;
     if (isinf(f))
         return 0;
-    return hypot(dx, dy) / (pp->radius * f);
+    return r / (pp->radius * f);
+}
+
+/* Chroma samples sit where MPEG-2 and H.264 put them by default:
+ * left-sited horizontally, centred vertically. */
+static inline double sample_dx(const POPolarParams *pp, int x)
+{
+    return (double)x * (1 << pp->log2_sx) - pp->x0;
+}
+
+static inline double sample_dy(const POPolarParams *pp, int y)
+{
+    return (y + 0.5) * (1 << pp->log2_sy) - 0.5 - pp->y0;
+}
+
+double ff_polaroverture_threshold(const POCurve *curve, const POPolarParams *pp,
+                                  int x, int y)
+{
+    return threshold(curve, pp, sample_dx(pp, x), sample_dy(pp, y));
+}
+
+static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
+{
+    double v;
+    int c;
+
+    if (map == PO_CODES_SPREAD) {
+        if (!(t < INFINITY))
+            return PO_CODE_NEVER;
+        v = t <= 0 ? 0 : t / (1 + t) * (PO_CODE_NEVER - 1);
+    } else {
+        if (!(t <= PO_T_MAX))
+            return PO_CODE_NEVER;
+        v = t <= 0 ? 0 : t * PO_CODE_ONE;
+    }
+    c = (int)v;     /* ceil, without the libm call */
+    return c + (c < v);
 }
 
 uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t)
 {
-    if (map == PO_CODES_SPREAD) {
-        if (!(t < INFINITY))
-            return PO_CODE_NEVER;
-        return t <= 0 ? 0 : (uint16_t)ceil(t / (1 + t) * (PO_CODE_NEVER - 1));
-    }
-    if (!(t <= PO_T_MAX))
-        return PO_CODE_NEVER;
-    if (t <= 0)
-        return 0;
-    return (uint16_t)ceil(t * PO_CODE_ONE);
+    return map_code(map, t);
 }
 
 uint16_t ff_polaroverture_code(double t)
@@ -268,16 +323,20 @@ void ff_polaroverture_mask_free(POMask *m)
     av_freep(&m->tile_max);
 }
 
-void ff_polaroverture_mask_build(POMask *m, const float *absf,
-                                 const POPolarParams *pp, enum POCodeMap map)
+void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
+                                enum POCodeMap map, int y0, int y1)
 {
-    for (int y = 0; y < m->height; y++) {
+    for (int y = y0; y < y1; y++) {
         uint16_t *row = m->codes + (size_t)y * m->width;
+        double dy = sample_dy(pp, y);
         for (int x = 0; x < m->width; x++)
-            row[x] = ff_polaroverture_map_code(map, ff_polaroverture_threshold(absf, pp, x, y));
+            row[x] = map_code(map, threshold(curve, pp, sample_dx(pp, x), dy));
     }
+}
 
-    for (int ty = 0; ty < m->tiles_y; ty++) {
+void ff_polaroverture_mask_tiles(POMask *m, int ty0, int ty1)
+{
+    for (int ty = ty0; ty < ty1; ty++) {
         int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
         for (int tx = 0; tx < m->tiles_x; tx++) {
             int x1 = FFMIN((tx + 1) * PO_TILE_W, m->width);
@@ -293,4 +352,11 @@ void ff_polaroverture_mask_build(POMask *m, const float *absf,
             m->tile_max[ty * m->tiles_x + tx] = hi;
         }
     }
+}
+
+void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
+                                 const POPolarParams *pp, enum POCodeMap map)
+{
+    ff_polaroverture_mask_rows(m, curve, pp, map, 0, m->height);
+    ff_polaroverture_mask_tiles(m, 0, m->tiles_y);
 }

@@ -39,8 +39,18 @@
 
 #include "libavutil/eval.h"
 
-/** Samples of |f| over one turn of theta; the table has one more entry. */
+/** Samples of |f| over one turn; each table has one more entry. */
 #define PO_CURVE_STEPS  65536
+
+/**
+ * |f| sampled twice over one turn: uniformly in theta, for lookups by angle,
+ * and uniformly in the "diamond angle" of a direction (dx, dy), which takes
+ * one division instead of an atan2, for the per-sample thresholds.
+ */
+typedef struct POCurve {
+    float theta[PO_CURVE_STEPS + 1];    ///< at theta = -pi + 2 pi i / PO_CURVE_STEPS
+    float dir[PO_CURVE_STEPS + 1];      ///< at diamond angle 4 i / PO_CURVE_STEPS
+} POCurve;
 
 /**
  * Code of T = 1. 32760 = 2^3 * 3^2 * 5 * 7 * 13, so p = k / n lands exactly
@@ -122,14 +132,14 @@ const char *ff_polaroverture_preset_expr(const char *name);
  */
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx);
 
-/** Sample |f(theta)| over [-pi, pi] into PO_CURVE_STEPS + 1 entries. */
-void ff_polaroverture_curve_sample(float *absf, AVExpr *expr, double w, double h);
+/** Sample |f| into both tables of a curve. */
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w, double h);
 
-/** |f(theta)| interpolated from a sampled table. */
-double ff_polaroverture_curve_lookup(const float *absf, double theta);
+/** |f(theta)| interpolated from the sampled curve. */
+double ff_polaroverture_curve_lookup(const POCurve *curve, double theta);
 
 /** Switching threshold T of the sample at (x, y) of a plane, in plane units. */
-double ff_polaroverture_threshold(const float *absf, const POPolarParams *pp,
+double ff_polaroverture_threshold(const POCurve *curve, const POPolarParams *pp,
                                   int x, int y);
 
 /** Quantise a threshold to a code of the linear code map. */
@@ -142,12 +152,15 @@ uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t);
  * Build the reveal-time map of a curve turning by spin radians.
  * @return 0 or AVERROR(ENOMEM)
  */
-int ff_polaroverture_spin_init(POSpinMap *sm, const float *absf, double spin);
+int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);
 
-/** First progress at which a sample at (theta, r / R = rho) is inside the curve. */
-double ff_polaroverture_spin_reveal(const POSpinMap *sm, double theta, double rho);
+/**
+ * First progress at which a sample in the direction of diamond angle dir
+ * (0..4, see POCurve), at r / R = rho, is inside the turning curve.
+ */
+double ff_polaroverture_spin_reveal(const POSpinMap *sm, double dir, double rho);
 
 /**
  * Area timing: replace each code (of PO_CODES_SPREAD) by the fraction of
@@ -166,8 +179,15 @@ int ff_polaroverture_mask_alloc(POMask *m, int width, int height);
 
 void ff_polaroverture_mask_free(POMask *m);
 
-/** Fill the codes and the per-tile code ranges of an allocated mask. */
-void ff_polaroverture_mask_build(POMask *m, const float *absf,
+/** Fill the codes of rows [y0, y1) of an allocated mask. */
+void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
+                                enum POCodeMap map, int y0, int y1);
+
+/** Fill the code ranges of tile rows [ty0, ty1) from the codes. */
+void ff_polaroverture_mask_tiles(POMask *m, int ty0, int ty1);
+
+/** Fill all codes and tile ranges of an allocated mask. */
+void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
                                  const POPolarParams *pp, enum POCodeMap map);
 
 #endif /* AVFILTER_POLAROVERTURE_MASK_H */

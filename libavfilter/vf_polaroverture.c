@@ -80,7 +80,7 @@ typedef struct PolarOvertureContext {
     int timing, easing, angle, transition;  ///< the parsed names
 
     AVExpr *curve;
-    float *absf;                ///< |f(theta)| sampled over one turn
+    POCurve *curve_tab;         ///< |f| sampled over one turn
     PolarOvertureDSPContext dsp;
 
     int nb_planes;
@@ -256,7 +256,7 @@ static av_cold void uninit(AVFilterContext *ctx)
 
     av_expr_free(s->curve);
     s->curve = NULL;
-    av_freep(&s->absf);
+    av_freep(&s->curve_tab);
     free_masks(s->masks);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
@@ -289,6 +289,33 @@ static int eval_centre(AVFilterContext *ctx, const char *name, const char *expr,
     return 0;
 }
 
+typedef struct MaskJob {
+    POMask *mask;
+    const POPolarParams *pp;
+    enum POCodeMap codes;
+} MaskJob;
+
+static int mask_rows_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+{
+    PolarOvertureContext *s = ctx->priv;
+    const MaskJob *job = arg;
+    int h = job->mask->height;
+
+    ff_polaroverture_mask_rows(job->mask, s->curve_tab, job->pp, job->codes,
+                               ff_slice_pos(h, jobnr, nb_jobs), ff_slice_pos(h, jobnr + 1, nb_jobs));
+    return 0;
+}
+
+static int mask_tiles_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+{
+    const MaskJob *job = arg;
+    int n = job->mask->tiles_y;
+
+    ff_polaroverture_mask_tiles(job->mask, ff_slice_pos(n, jobnr, nb_jobs),
+                                ff_slice_pos(n, jobnr + 1, nb_jobs));
+    return 0;
+}
+
 /**
  * Compute the masks of every plane geometry for the current options into
  * masks[]; s->masks is left alone, so that a failure keeps the old ones.
@@ -299,6 +326,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     AVFilterLink *outlink = ctx->outputs[0];
     const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(outlink->format);
     int w = outlink->w, h = outlink->h;
+    int nb_jobs = ff_filter_get_nb_threads(ctx);
     POPolarParams pp = {
         .radius     = s->reach * FFMAX(w, h),
         .half_angle = s->angle == ANGLE_HALF,
@@ -311,9 +339,9 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         (ret = eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
         return ret;
 
-    ff_polaroverture_curve_sample(s->absf, curve, w, h);
+    ff_polaroverture_curve_sample(s->curve_tab, curve, w, h);
     if (s->spin) {
-        if ((ret = ff_polaroverture_spin_init(&spin, s->absf, s->spin)) < 0)
+        if ((ret = ff_polaroverture_spin_init(&spin, s->curve_tab, s->spin)) < 0)
             goto fail;
         pp.spin = &spin;
     }
@@ -321,6 +349,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
         int mh = i ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
+        MaskJob job = { .mask = &masks[i], .pp = &pp, .codes = codes };
 
         pp.log2_sx = i ? desc->log2_chroma_w : 0;
         pp.log2_sy = i ? desc->log2_chroma_h : 0;
@@ -329,7 +358,9 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
                    mw, mh);
             goto fail;
         }
-        ff_polaroverture_mask_build(&masks[i], s->absf, &pp, codes);
+        ff_filter_execute(ctx, mask_rows_slice, &job, NULL, FFMIN(mh, nb_jobs));
+        ff_filter_execute(ctx, mask_tiles_slice, &job, NULL,
+                          FFMIN(masks[i].tiles_y, nb_jobs));
     }
     if (s->timing == TIMING_AREA &&
         (ret = ff_polaroverture_area_remap(masks, s->nb_masks)) < 0)
@@ -390,7 +421,7 @@ static int config_output(AVFilterLink *outlink)
         s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
 
-    if (!s->absf && !(s->absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*s->absf))))
+    if (!s->curve_tab && !(s->curve_tab = av_malloc(sizeof(*s->curve_tab))))
         return AVERROR(ENOMEM);
     free_masks(s->masks);
     if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
@@ -1014,7 +1045,7 @@ refuse:
     av_expr_free(curve);
     restore_live(s, &saved);
     if (ctx->outputs[0]->w)    /* the curve table holds the refused curve */
-        ff_polaroverture_curve_sample(s->absf, s->curve, ctx->outputs[0]->w,
+        ff_polaroverture_curve_sample(s->curve_tab, s->curve, ctx->outputs[0]->w,
                                       ctx->outputs[0]->h);
     return ret;
 }

@@ -11,10 +11,10 @@
 #include "libavutil/mem.h"
 #include "libavfilter/polaroverture_mask.h"
 
-static float *sample(const char *curve, double w, double h)
+static POCurve *sample(const char *curve, double w, double h)
 {
     AVExpr *e = NULL;
-    float *absf = av_malloc_array(PO_CURVE_STEPS + 1, sizeof(*absf));
+    POCurve *absf = av_malloc(sizeof(*absf));
 
     ck_assert_ptr_nonnull(absf);
     ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL), 0);
@@ -61,7 +61,7 @@ START_TEST(test_preset_thresholds)
 {
     const PresetCase *pc = &presets[_i];
     POPolarParams pp = { .x0 = 40, .y0 = 30, .radius = 80 };
-    float *absf = sample(pc->name, 80, 60);
+    POCurve *absf = sample(pc->name, 80, 60);
 
     for (int k = 0; k < (int)(sizeof(points) / sizeof(points[0])); k++) {
         int x = 40 + points[k][0], y = 30 + points[k][1];
@@ -87,7 +87,7 @@ START_TEST(test_exact_axis_values)
     /* on the +x axis cos is 1 and cardioid 2; straight down (theta = pi/2)
      * cos is 0: that ray never switches before p = 1 */
     POPolarParams pp = { .x0 = 10, .y0 = 10, .radius = 100 };
-    float *absf = sample("cos", 20, 20);
+    POCurve *absf = sample("cos", 20, 20);
     ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, 15, 10), 0.05, 1e-12);
     ck_assert_uint_eq(ff_polaroverture_code(ff_polaroverture_threshold(absf, &pp, 10, 17)),
                       PO_CODE_NEVER);
@@ -103,7 +103,7 @@ START_TEST(test_chroma_positions_420)
 {
     /* 4:2:0 chroma sample (i, j) sits at luma (2i, 2j + 0.5) */
     POPolarParams pp = { .x0 = 7.25, .y0 = 3.5, .radius = 50, .log2_sx = 1, .log2_sy = 1 };
-    float *absf = sample("circle", 16, 16);
+    POCurve *absf = sample("circle", 16, 16);
 
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
@@ -117,7 +117,7 @@ START_TEST(test_chroma_positions_422)
 {
     /* 4:2:2 chroma sample (i, j) sits at luma (2i, j) */
     POPolarParams pp = { .x0 = 5, .y0 = 2.5, .radius = 40, .log2_sx = 1 };
-    float *absf = sample("circle", 16, 16);
+    POCurve *absf = sample("circle", 16, 16);
 
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
@@ -132,7 +132,7 @@ START_TEST(test_centre_off_frame)
     /* centre left of and above the frame: every T is positive and grows
      * away from the centre along the row */
     POPolarParams pp = { .x0 = -30, .y0 = -12.5, .radius = 40 };
-    float *absf = sample("circle", 64, 48);
+    POCurve *absf = sample("circle", 64, 48);
     POMask m;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 64, 48), 0);
@@ -153,7 +153,7 @@ END_TEST
 START_TEST(test_nonfinite_curves)
 {
     POPolarParams pp = { .x0 = 4, .y0 = 4, .radius = 8 };
-    float *absf;
+    POCurve *absf;
 
     /* 0/0 is NaN everywhere: nothing switches */
     absf = sample("0/0", 8, 8);
@@ -197,7 +197,7 @@ END_TEST
 START_TEST(test_tiles)
 {
     POPolarParams pp = { .x0 = 50.5, .y0 = 20, .radius = 100 };
-    float *absf = sample("rose3", 150, 37);
+    POCurve *absf = sample("rose3", 150, 37);
     POMask m;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 150, 37), 0);
@@ -251,7 +251,7 @@ START_TEST(test_area_timing)
      * and everything has switched at p = 1, even for a curve with zeros */
     static const char *const curves[] = { "rose3", "cos", "circle", "cosec3" };
     POPolarParams pp = { .x0 = 71.5, .y0 = 40, .radius = 160 };
-    float *absf = sample(curves[_i], 160, 90);
+    POCurve *absf = sample(curves[_i], 160, 90);
     POMask m;
     const int n = 160 * 90;
 
@@ -278,7 +278,7 @@ START_TEST(test_linear_final_jump)
     /* the contrast case: linear timing of cos leaves the rays near its
      * zeros (T > 1) for p = 1, where they all switch at once */
     POPolarParams pp = { .x0 = 79.5, .y0 = 44.5, .radius = 160 };
-    float *absf = sample("cos", 160, 90);
+    POCurve *absf = sample("cos", 160, 90);
     POMask m;
     int never = 0;
 
@@ -292,12 +292,21 @@ START_TEST(test_linear_final_jump)
 }
 END_TEST
 
+/* the diamond angle of a direction, 0..4 over the turn (see POCurve) */
+static double diamond_of(double theta)
+{
+    double dx = cos(theta), dy = sin(theta);
+    if (dy >= 0)
+        return dx >= 0 ? dy / (dx + dy) : 1 - dx / (dy - dx);
+    return dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
+}
+
 START_TEST(test_spin_reveal)
 {
     /* the reveal time of a turning cos(theta) checked against the curve
      * itself: inside it at p*, outside at every earlier p */
     const double spin = 2.5;
-    float *absf = sample("cos", 100, 100);
+    POCurve *absf = sample("cos", 100, 100);
     POSpinMap sm;
 
     ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, spin), 0);
@@ -305,7 +314,7 @@ START_TEST(test_spin_reveal)
         double theta = -M_PI + i * (2 * M_PI / 64) + 0.01;
         for (int j = 1; j <= 8; j++) {
             double rho = j / 10.0;
-            double t = ff_polaroverture_spin_reveal(&sm, theta, rho);
+            double t = ff_polaroverture_spin_reveal(&sm, diamond_of(theta), rho);
             double best = 0;
             for (int k = 0; k <= 4000; k++) {
                 double p = k / 4000.0;
@@ -328,7 +337,7 @@ START_TEST(test_spin_circle_unchanged)
 {
     /* a circle looks the same however it turns */
     POPolarParams pp = { .x0 = 20, .y0 = 10, .radius = 40 };
-    float *absf = sample("circle", 40, 20);
+    POCurve *absf = sample("circle", 40, 20);
     POSpinMap sm;
 
     ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3), 0);
@@ -350,7 +359,7 @@ START_TEST(test_half_angle)
      * the centre; full tells the two sides apart */
     POPolarParams full = { .x0 = 10, .y0 = 10, .radius = 20 };
     POPolarParams half = { .x0 = 10, .y0 = 10, .radius = 20, .half_angle = 1 };
-    float *absf = sample("cossin", 20, 20);
+    POCurve *absf = sample("cossin", 20, 20);
     double r = hypot(3, 1);
 
     /* (13, 11): theta = atan(1/3); (7, 9): atan2 gives theta - pi */
