@@ -149,3 +149,14 @@ bench: ffmpeg
 
 bench-doc: ffmpeg
 	@tools/bench/run-bench $(BUILDDIR) doc/benchmarks.md
+
+# --- sanitizers: the whole suite on an ASan + UBSan build of its own ---
+
+.PHONY: check-asan
+ASAN_BUILDDIR := build/asan
+ASAN_FLAGS := --toolchain=gcc-asan --extra-cflags=-fsanitize=undefined \
+    --extra-cflags=-fno-sanitize-recover=all --extra-ldflags=-fsanitize=undefined
+check-asan:
+	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ASAN_BUILDDIR) \
+	    EXTRA_FFMPEG_FLAGS="$(EXTRA_FFMPEG_FLAGS) $(ASAN_FLAGS)"
+	@tests/run-tests $(ASAN_BUILDDIR) unit fate integration

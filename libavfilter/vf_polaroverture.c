@@ -289,6 +289,15 @@ static int eval_centre(AVFilterContext *ctx, const char *name, const char *expr,
     return 0;
 }
 
+/** Whether |f| is positive in some direction. */
+static int curve_has_direction(const POCurve *curve)
+{
+    for (int i = 0; i <= PO_CURVE_STEPS; i++)
+        if (curve->dir[i] > 0)
+            return 1;
+    return 0;
+}
+
 typedef struct MaskJob {
     POMask *mask;
     const POPolarParams *pp;
@@ -340,6 +349,9 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         return ret;
 
     ff_polaroverture_curve_sample(s->curve_tab, curve, w, h);
+    if (!curve_has_direction(s->curve_tab))
+        av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every direction: "
+               "nothing switches before the transition ends, which is a cut\n");
     if (s->spin) {
         if ((ret = ff_polaroverture_spin_init(&spin, s->curve_tab, s->spin)) < 0)
             goto fail;

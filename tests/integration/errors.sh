@@ -40,6 +40,11 @@ expect_error "negative softness" "Value -0.100000 for parameter 'softness' out o
 expect_error "unknown variable in the curve" "Invalid curve 'cos(phi)'" "${G}polaroverture=curve=cos(phi)"
 
 # a mask too big for the memory there is: 16000x16000 (512 MB) under a 512 MiB limit
+# (AddressSanitizer reserves more address space than that for itself)
+if [ -n "${POLAROVERTURE_SANITIZED:-}" ]; then
+    ok "mask too big for memory # SKIP under sanitizers"
+    exit 0
+fi
 out=$( (ulimit -v 524288; "$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
        "color=s=16000x16000:d=0.04,format=gray[a];color=s=16000x16000:d=0.04,format=gray[b];[a][b]polaroverture" -f null -) 2>&1)
 rc=$?

@@ -22,7 +22,8 @@ check_eq() {
     fi
 }
 
-ff() { "$FFMPEG" -nostdin -y -hide_banner -loglevel error "$@"; }
+# every run ends by itself: a hang is a failure, not a stuck suite
+ff() { timeout 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error "$@"; }
 
 # framecrc of a filtergraph: prints "pts crc" per frame
 crc_of() {

@@ -5,15 +5,21 @@ md5_of() {
     ff -filter_threads "$1" -filter_complex "$2" -bitexact -f framemd5 - | grep -v '^#'
 }
 
-for fmt in yuv420p yuv422p10 yuva444p16 gbrap gray; do
-    g="testsrc2=s=643x361:r=25:d=0.6,format=rgb24,format=$fmt[a];smptehdbars=s=643x361:r=25:d=0.6,format=$fmt[b];[a][b]polaroverture=curve=rose3:x0=W/3:duration=0.5"
-    one=$(md5_of 1 "$g")
-    four=$(md5_of 4 "$g")
-    if [ -n "$one" ] && [ "$one" = "$four" ]; then
-        ok "$fmt: 1 and 4 threads give identical frames"
-    else
-        notok "$fmt: 1 and 4 threads give identical frames"
-    fi
+# every format family, hard and soft edges, 1, 2, 3 and 8 threads
+for fmt in yuv420p yuv422p10 yuv440p yuv411p yuv410p yuvj420p yuva420p10 yuva444p16 gbrp gbrap12 gray gray16; do
+    for opts in "curve=rose3:x0=W/3:duration=0.5" "curve=cardioid:softness=0.3:spin=2:duration=0.5"; do
+        g="testsrc2=s=643x361:r=25:d=0.6,format=rgb24,format=$fmt[a];smptehdbars=s=643x361:r=25:d=0.6,format=$fmt[b];[a][b]polaroverture=$opts"
+        one=$(md5_of 1 "$g")
+        same=1
+        for n in 2 3 8; do
+            [ "$(md5_of $n "$g")" = "$one" ] || same=0
+        done
+        if [ -n "$one" ] && [ $same -eq 1 ]; then
+            ok "$fmt, $opts: 1, 2, 3 and 8 threads give identical frames"
+        else
+            notok "$fmt, $opts: 1, 2, 3 and 8 threads give identical frames"
+        fi
+    done
 done
 
 # SIMD: the output with SIMD disabled (-cpuflags 0) is the same, bit for bit;
