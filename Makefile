@@ -160,3 +160,7 @@ check-asan:
 	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ASAN_BUILDDIR) \
 	    EXTRA_FFMPEG_FLAGS="$(EXTRA_FFMPEG_FLAGS) $(ASAN_FLAGS)"
 	@tests/run-tests $(ASAN_BUILDDIR) unit fate integration
+
+.PHONY: check-valgrind
+check-valgrind: ffmpeg
+	@tests/run-tests $(BUILDDIR) valgrind
