@@ -35,14 +35,25 @@ MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --enable-parser=png,mpeg4video,h264,aac,mjpeg,gif \
     --enable-protocol=file,pipe --enable-indev=lavfi
 
+# the libraries alone, for the fuzzer: nothing else is linked into it
+FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
+    --disable-autodetect --disable-avcodec --disable-avformat --disable-avdevice \
+    --disable-swresample --disable-swscale --enable-filter=polaroverture
+
+FFMPEG_CC      ?= gcc
+FFMPEG_TARGETS ?= ffmpeg ffprobe
 ifeq ($(PROFILE),full)
 FFMPEG_FLAGS := --disable-doc
+else ifeq ($(PROFILE),fuzz)
+FFMPEG_FLAGS := $(FUZZ_FLAGS)
 else
 FFMPEG_FLAGS := $(MINIMAL_FLAGS)
 endif
 FFMPEG_FLAGS += --prefix=$(PREFIX) $(EXTRA_FFMPEG_FLAGS)
 ifneq ($(CCACHE),)
-FFMPEG_FLAGS += --cc="$(CCACHE) gcc"
+FFMPEG_FLAGS += --cc="$(CCACHE) $(FFMPEG_CC)"
+else
+FFMPEG_FLAGS += --cc=$(FFMPEG_CC)
 # cache hits across clones: the tree is built in place with relative paths
 export CCACHE_NOHASHDIR := 1
 export CCACHE_BASEDIR := $(CURDIR)
@@ -71,7 +82,7 @@ $(STAMP)/patched: $(PATCHES) $(STAMP)/source
 ifneq ($(FFMPEG_SOURCE),)
 	tar -C $(FFMPEG_SOURCE) --exclude=.git -cf - . | tar -C $(TREE).tmp -xf -
 else
-	tar -C $(TREE).tmp --strip-components=1 -xf $(FFMPEG_TARBALL)
+	tar -C $(TREE).tmp --strip-components=1 --no-same-owner -xf $(FFMPEG_TARBALL)
 endif
 	for p in $(PATCHES); do patch -d $(TREE).tmp -p1 -s < $$p || exit 1; done
 	mv $(TREE).tmp $(TREE)
@@ -91,9 +102,9 @@ $(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
 	touch $@
 
 ffmpeg: $(STAMP)/configured $(addprefix $(TREE)/,$(TREE_FILES))
-	$(MAKE) -C $(TREE) -j$(NPROC) ffmpeg ffprobe
+	$(MAKE) -C $(TREE) -j$(NPROC) $(FFMPEG_TARGETS)
 	@mkdir -p $(BIN)
-	@for p in ffmpeg ffprobe; do cmp -s $(TREE)/$$p $(BIN)/$$p || cp $(TREE)/$$p $(BIN)/$$p; done
+	@for p in ffmpeg ffprobe; do [ ! -f $(TREE)/$$p ] || cmp -s $(TREE)/$$p $(BIN)/$$p || cp $(TREE)/$$p $(BIN)/$$p; done
 
 FORCE:
 
@@ -164,3 +175,21 @@ check-asan:
 .PHONY: check-valgrind
 check-valgrind: ffmpeg
 	@tests/run-tests $(BUILDDIR) valgrind
+
+# --- fuzzing: libFuzzer with ASan and UBSan on the libraries alone ---
+
+.PHONY: fuzz fuzz-run
+FUZZ_BUILDDIR := build/fuzz
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_TIME ?= 60
+fuzz:
+	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(FUZZ_BUILDDIR) PROFILE=fuzz FFMPEG_CC=clang \
+	    FFMPEG_TARGETS="libavutil/libavutil.a libavfilter/libavfilter.a" \
+	    EXTRA_FFMPEG_FLAGS="--extra-cflags=-fsanitize=fuzzer-no-link --extra-cflags=-fsanitize=address,undefined --extra-ldflags=-fsanitize=address,undefined"
+	clang -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) -I$(FUZZ_BUILDDIR)/ffmpeg \
+	    -o $(FUZZ_BUILDDIR)/fuzz_polaroverture tests/fuzz/fuzz_polaroverture.c \
+	    $(FUZZ_BUILDDIR)/ffmpeg/libavfilter/libavfilter.a $(FUZZ_BUILDDIR)/ffmpeg/libavutil/libavutil.a -lm -pthread
+
+# the regressions once each, then $(FUZZ_TIME) s of fuzzing from the seeds
+fuzz-run: fuzz
+	@tests/fuzz/run $(FUZZ_BUILDDIR) $(FUZZ_TIME)

@@ -84,8 +84,8 @@ extern const POCurvePreset ff_polaroverture_presets[];
  * theta the running maximum of p * |f(theta - spin * p)| over p turns that
  * into a lookup, so spin costs nothing per frame.
  */
-#define PO_SPIN_THETAS  4096
-#define PO_SPIN_STEPS   1024
+#define PO_SPIN_THETAS  2048
+#define PO_SPIN_STEPS   256
 
 typedef struct POSpinMap {
     float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 running maxima

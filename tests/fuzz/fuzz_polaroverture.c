@@ -1,0 +1,175 @@
+/*
+ * libFuzzer target: the bytes choose a pixel format, frame sizes (1x1 and odd
+ * ones included), frame counts, time bases, an option string (with a curve
+ * expression made of the input) and runtime commands; a two-source graph with
+ * polaroverture then runs to its end. Anything but a clean success or a clean
+ * error is a finding: the sanitizers report memory errors and UB, libFuzzer
+ * crashes, hangs and leaks.
+ */
+
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "libavfilter/avfilter.h"
+#include "libavfilter/buffersink.h"
+#include "libavfilter/buffersrc.h"
+#include "libavutil/frame.h"
+#include "libavutil/log.h"
+#include "libavutil/pixdesc.h"
+
+typedef struct Input {
+    const uint8_t *data;
+    size_t size, pos;
+} Input;
+
+static unsigned byte(Input *in)
+{
+    return in->pos < in->size ? in->data[in->pos++] : 0;
+}
+
+static const enum AVPixelFormat formats[] = {
+    AV_PIX_FMT_YUV420P, AV_PIX_FMT_YUV422P, AV_PIX_FMT_YUV444P, AV_PIX_FMT_YUV440P,
+    AV_PIX_FMT_YUV411P, AV_PIX_FMT_YUV410P, AV_PIX_FMT_YUVJ420P, AV_PIX_FMT_YUVA420P,
+    AV_PIX_FMT_YUVA444P, AV_PIX_FMT_GBRP, AV_PIX_FMT_GBRAP, AV_PIX_FMT_GRAY8,
+    AV_PIX_FMT_GRAY16, AV_PIX_FMT_YUV420P10, AV_PIX_FMT_YUV422P12, AV_PIX_FMT_YUV444P16,
+    AV_PIX_FMT_YUVA420P10, AV_PIX_FMT_YUVA444P16, AV_PIX_FMT_GBRP12, AV_PIX_FMT_GBRAP16,
+    AV_PIX_FMT_GRAY10, AV_PIX_FMT_YUV420P9, AV_PIX_FMT_YUV440P12, AV_PIX_FMT_GBRP9,
+};
+
+static const char *const curves[]   = { "cos", "sin2", "cos2", "cossin", "cosec3", "circle",
+                                        "cardioid", "rose3", "rose4", "lemniscate" };
+static const char *const timings[]  = { "linear", "area", "bogus" };
+static const char *const easings[]  = { "linear", "in", "out", "inout" };
+static const char *const angles[]   = { "full", "half" };
+static const char *const kinds[]    = { "polar", "fade" };
+static const char *const centres[]  = { "(W-1)/2", "0", "W", "-W", "H*3", "0/0", "1/0", "W/3" };
+static const AVRational tbs[]       = { { 1, 25 }, { 1, 1000 }, { 1, 90000 }, { 1001, 30000 } };
+
+/* printable text for a curve expression, mostly of the right words */
+static void expression(Input *in, char *out, int size)
+{
+    static const char *const atoms[] = { "theta", "W", "H", "PI", "sin(", "cos(", "tan(",
+        "abs(", "sqrt(", "max(", "1", "2", "0.5", "3", "+", "-", "*", "/", ")", ",", "^", "(" };
+    int n = byte(in) % 12, len = 0;
+
+    out[0] = 0;
+    for (int i = 0; i < n; i++) {
+        const char *a = atoms[byte(in) % FF_ARRAY_ELEMS(atoms)];
+        if (len + (int)strlen(a) >= size)
+            break;
+        len += snprintf(out + len, size - len, "%s", a);
+    }
+}
+
+static void fill(AVFrame *f, Input *in)
+{
+    const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(f->format);
+    unsigned seed = byte(in) | byte(in) << 8;
+    int mask = (1 << desc->comp[0].depth) - 1;
+
+    for (int p = 0; p < 4 && f->data[p]; p++) {
+        int h = p == 1 || p == 2 ? AV_CEIL_RSHIFT(f->height, desc->log2_chroma_h) : f->height;
+        int w = p == 1 || p == 2 ? AV_CEIL_RSHIFT(f->width, desc->log2_chroma_w) : f->width;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) {
+                seed = seed * 1664525u + 1013904223u;
+                if (desc->comp[0].depth > 8)
+                    ((uint16_t *)(f->data[p] + y * f->linesize[p]))[x] = (seed >> 12) & mask;
+                else
+                    f->data[p][y * f->linesize[p] + x] = seed >> 24;
+            }
+    }
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    Input in = { data, size, 0 };
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *src[2] = { NULL }, *sink = NULL, *po = NULL;
+    enum AVPixelFormat fmt = formats[byte(&in) % FF_ARRAY_ELEMS(formats)];
+    int w = 1 + byte(&in) % 40, h = 1 + byte(&in) % 30;
+    int frames[2] = { byte(&in) % 14, byte(&in) % 14 };
+    AVRational tb[2] = { tbs[byte(&in) % 4], tbs[byte(&in) % 4] };
+    int step[2] = { 1 + byte(&in) % 3, 1 + byte(&in) % 3 };
+    char expr[128], opts[512], args[128];
+    AVFrame *frame = NULL;
+    int ret;
+
+    av_log_set_level(AV_LOG_QUIET);
+    if (!graph)
+        return 0;
+    graph->nb_threads = 1 + byte(&in) % 3;
+
+    expression(&in, expr, sizeof(expr));
+    snprintf(opts, sizeof(opts),
+             "curve=%s:x0=%s:y0=%s:duration=%d:offset=%d:reach=%g:timing=%s:softness=%g:"
+             "easing=%s:invert=%d:angle=%s:spin=%g:transition=%s",
+             byte(&in) & 1 ? expr : curves[byte(&in) % FF_ARRAY_ELEMS(curves)],
+             centres[byte(&in) % 8], centres[byte(&in) % 8],
+             (int)(byte(&in) % 5) * 40000, (int)(byte(&in) % 4) * 40000 - (byte(&in) % 7 == 0) * 1040000,
+             (1 + byte(&in) % 40) / 10.0, timings[byte(&in) % 3], (byte(&in) % 12) / 10.0,
+             easings[byte(&in) % 4], byte(&in) & 1, angles[byte(&in) & 1],
+             byte(&in) % 4 ? 0 : ((int)byte(&in) - 128) / 16.0, kinds[byte(&in) % 4 == 0]);
+
+    for (int i = 0; i < 2; i++) {
+        snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=%d/%d:pixel_aspect=1/1",
+                 w, i && byte(&in) % 16 == 0 ? h + 1 : h, fmt, tb[i].num, tb[i].den);
+        if (avfilter_graph_create_filter(&src[i], avfilter_get_by_name("buffer"),
+                                         i ? "second" : "main", args, NULL, graph) < 0)
+            goto end;
+    }
+    if (avfilter_graph_create_filter(&sink, avfilter_get_by_name("buffersink"), "out",
+                                     NULL, NULL, graph) < 0)
+        goto end;
+    if (!(po = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("polaroverture"), "po")) ||
+        avfilter_init_str(po, opts) < 0 ||
+        avfilter_link(src[0], 0, po, 0) < 0 || avfilter_link(src[1], 0, po, 1) < 0 ||
+        avfilter_link(po, 0, sink, 0) < 0 ||
+        avfilter_graph_config(graph, NULL) < 0)
+        goto end;
+
+    if (!(frame = av_frame_alloc()))
+        goto end;
+    for (int n = 0; n < 14; n++) {
+        for (int i = 0; i < 2; i++) {
+            if (n == frames[i]) {
+                ret = av_buffersrc_add_frame(src[i], NULL);   /* EOF; a second one is refused */
+                continue;
+            }
+            if (n > frames[i])
+                continue;
+            frame->format = fmt;
+            frame->width = w;
+            frame->height = h;
+            frame->pts = (int64_t)n * step[i] * (tb[i].den / tb[i].num / 25 + 1);
+            if (av_frame_get_buffer(frame, 0) < 0)
+                goto end;
+            fill(frame, &in);
+            ret = av_buffersrc_add_frame(src[i], frame);
+            av_frame_unref(frame);
+            if (ret < 0)
+                goto end;
+        }
+        if (byte(&in) % 8 == 0) {
+            static const char *const cmds[][2] = { { "curve", "rose3" }, { "curve", "cos(" },
+                { "softness", "0.3" }, { "softness", "7" }, { "x0", "0/0" }, { "spin", "2" },
+                { "easing", "inout" }, { "start", "" }, { "reach", "0.1" }, { "invert", "1" } };
+            int c = byte(&in) % FF_ARRAY_ELEMS(cmds);
+            avfilter_graph_send_command(graph, "po", cmds[c][0], cmds[c][1], NULL, 0, 0);
+        }
+        while ((ret = av_buffersink_get_frame(sink, frame)) >= 0)
+            av_frame_unref(frame);
+        if (ret != AVERROR(EAGAIN) && ret != AVERROR_EOF)
+            goto end;
+    }
+    for (int i = 0; i < 2; i++)
+        ret = av_buffersrc_add_frame(src[i], NULL);
+    while (av_buffersink_get_frame(sink, frame) >= 0)
+        av_frame_unref(frame);
+
+end:
+    av_frame_free(&frame);
+    avfilter_graph_free(&graph);
+    return 0;
+}
