@@ -60,7 +60,7 @@ export CCACHE_BASEDIR := $(CURDIR)
 endif
 
 .PHONY: all ffmpeg check check-unit check-fate check-integration check-versions \
-        demo install upstream-patch clean distclean help
+        demo doc install upstream-patch clean distclean help
 
 all: ffmpeg
 
@@ -131,9 +131,18 @@ check-versions:
 demo: ffmpeg
 	@tools/demo $(BUILDDIR) "$(A)" "$(B)"
 
-install: ffmpeg
-	install -d $(DESTDIR)$(PREFIX)/bin
+# FFmpeg's own filter manual and its HTML page, with polaroverture in them
+MANPAGE := $(TREE)/doc/ffmpeg-filters.1
+doc: ffmpeg
+	$(MAKE) -C $(TREE) doc/ffmpeg-filters.1 doc/ffmpeg-filters.html
+	@mkdir -p $(BUILDDIR)/doc
+	cp $(MANPAGE) $(TREE)/doc/ffmpeg-filters.html $(BUILDDIR)/doc/
+	@echo "doc: wrote $(BUILDDIR)/doc/ffmpeg-filters.1 and $(BUILDDIR)/doc/ffmpeg-filters.html"
+
+install: ffmpeg doc
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(FFMPEG) $(FFPROBE) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 $(MANPAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
 
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
 	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" $(FFMPEG_API)
@@ -149,7 +158,10 @@ help:
 	@echo "make check           unit, FATE and integration tests"
 	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
-	@echo "make install         install ffmpeg and ffprobe under PREFIX=$(PREFIX)"
+	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
+	@echo "make install         install ffmpeg, ffprobe and the man page under PREFIX=$(PREFIX)"
+	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
+	@echo "make check-asan, check-valgrind, fuzz-run   the reliability checks"
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
 
 # --- benchmarks (not tests: they print a table and assert nothing) ---

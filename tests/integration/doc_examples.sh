@@ -1,0 +1,53 @@
+# Every command line of doc/polaroverture.texi's examples runs, on inputs
+# made here with the names the examples use.
+. "$TOP/tests/integration/lib.sh"
+
+cd "$WORK" || exit 1
+ff -filter_complex "testsrc2=s=800x600:d=0.04" -frames:v 1 a.png
+ff -filter_complex "smptehdbars=s=800x600:d=0.04" -frames:v 1 b.png
+ff -filter_complex "testsrc2=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 first.mp4
+ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
+
+# the lines between @example and @end example, with @@, @{ and @} unescaped
+sed -n '/^@example$/,/^@end example$/p' "$TOP/doc/polaroverture.texi" | grep -v '^@' |
+    sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
+check "the doc has its five examples" test "$(wc -l < examples.txt)" -eq 5
+
+n=0
+while IFS= read -r line; do
+    n=$((n + 1))
+    case $line in
+        ffmpeg\ *) ;;
+        *) notok "example $n is an ffmpeg command line"; continue ;;
+    esac
+    # the example's own words, run with the built ffmpeg
+    if eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#ffmpeg }" > "example$n.log" 2>&1 </dev/null; then
+        ok "example $n runs: $(echo "$line" | cut -c1-70)..."
+    else
+        notok "example $n runs: $line"
+        sed 's/^/#   /' "example$n.log" | head -5
+    fi
+done < examples.txt
+
+check_eq "the paper's example writes 9 frames" "$(ls frame*.png 2>/dev/null | wc -l | tr -d ' ')" 9
+check_eq "the fade example writes 9 frames" "$(ls fade*.png 2>/dev/null | wc -l | tr -d ' ')" 9
+# main until the start, then all 7 s of the second clip
+for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52; do
+    got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 "${f%:*}")
+    check "${f%:*} lasts ${f#*:} s (got $got)" awk -v g="$got" -v w="${f#*:}" 'BEGIN { exit !(g - w < 0.05 && w - g < 0.05) }'
+done
+
+# the manual: FFmpeg's ffmpeg-filters page documents the filter
+make -s -C "$BUILD/ffmpeg" doc/ffmpeg-filters.1 >/dev/null 2>&1
+MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null |
+    sed -n '/^   polaroverture$/,/^   pp7*$/p' > section.txt
+check "man ffmpeg-filters has the polaroverture section" grep -q "^   polaroverture$" section.txt
+for opt in curve x0 y0 duration offset reach timing softness easing invert angle spin transition; do
+    check "man ffmpeg-filters documents $opt" grep -q "^       $opt$" section.txt
+done
+
+# make install puts ffmpeg, ffprobe and the man page under the prefix
+make -s -C "$TOP" install BUILDDIR="$BUILD" PREFIX="$WORK/prefix" >/dev/null 2>&1
+for f in bin/ffmpeg bin/ffprobe share/man/man1/ffmpeg-filters.1; do
+    check "make install: $f" test -s "$WORK/prefix/$f"
+done
