@@ -27,9 +27,9 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --disable-ffplay \
-    --enable-filter=polaroverture,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
-    --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac \
-    --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe \
+    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
+    --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe,pgm \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
     --enable-demuxer=mov,image2,rawvideo,gif,apng,wav,concat \
     --enable-parser=png,mpeg4video,h264,aac,mjpeg,gif \
@@ -197,8 +197,8 @@ FUZZ_TIME ?= 60
 fuzz:
 	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(FUZZ_BUILDDIR) PROFILE=fuzz FFMPEG_CC=clang \
 	    FFMPEG_TARGETS="libavutil/libavutil.a libavfilter/libavfilter.a" \
-	    EXTRA_FFMPEG_FLAGS="--extra-cflags=-fsanitize=fuzzer-no-link --extra-cflags=-fsanitize=address,undefined --extra-ldflags=-fsanitize=address,undefined"
-	clang -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) -I$(FUZZ_BUILDDIR)/ffmpeg \
+	    EXTRA_FFMPEG_FLAGS="--extra-cflags=-fsanitize=fuzzer-no-link --extra-cflags=-fsanitize=address,undefined --extra-cflags=-DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION --extra-ldflags=-fsanitize=address,undefined"
+	clang -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -I$(FUZZ_BUILDDIR)/ffmpeg \
 	    -o $(FUZZ_BUILDDIR)/fuzz_polaroverture tests/fuzz/fuzz_polaroverture.c \
 	    $(FUZZ_BUILDDIR)/ffmpeg/libavfilter/libavfilter.a $(FUZZ_BUILDDIR)/ffmpeg/libavutil/libavutil.a -lm -pthread
 

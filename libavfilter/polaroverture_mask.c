@@ -46,6 +46,49 @@ const POCurvePreset ff_polaroverture_presets[] = {
 
 static const char *const curve_var_names[] = { "theta", "W", "H", NULL };
 
+const char *const ff_polaroverture_timing_names[] = { "linear", "area", NULL };
+const char *const ff_polaroverture_angle_names[]  = { "full", "half", NULL };
+
+int ff_polaroverture_parse_name(void *log_ctx, const char *option, const char *value,
+                                const char *const *names, int *result)
+{
+    for (int i = 0; names[i]; i++) {
+        if (!strcmp(value, names[i])) {
+            *result = i;
+            return 0;
+        }
+    }
+    av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': allowed values are", option, value);
+    for (int i = 0; names[i]; i++)
+        av_log(log_ctx, AV_LOG_ERROR, "%s %s", i ? "," : "", names[i]);
+    av_log(log_ctx, AV_LOG_ERROR, "\n");
+    return AVERROR(EINVAL);
+}
+
+int ff_polaroverture_eval_centre(void *log_ctx, const char *option, const char *expr,
+                                 double w, double h, double *value)
+{
+    static const char *const var_names[] = { "W", "H", NULL };
+    const double vars[] = { w, h };
+    AVExpr *e = NULL;
+    int ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, log_ctx);
+
+    if (ret < 0) {
+        av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': expected an expression in W and H\n",
+               option, expr);
+        return ret;
+    }
+    *value = av_expr_eval(e, vars, NULL);
+    av_expr_free(e);
+    if (!isfinite(*value)) {
+        av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': it evaluates to %s, "
+               "a finite number of pixels is required\n", option, expr,
+               isnan(*value) ? "NaN" : *value > 0 ? "+inf" : "-inf");
+        return AVERROR(EINVAL);
+    }
+    return 0;
+}
+
 const char *ff_polaroverture_preset_expr(const char *name)
 {
     for (const POCurvePreset *p = ff_polaroverture_presets; p->name; p++)

@@ -40,7 +40,11 @@
 #include "libavutil/eval.h"
 
 /** Samples of |f| over one turn; each table has one more entry. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define PO_CURVE_STEPS  2048    /* a fuzzer wants many runs a second more than fine curves */
+#else
 #define PO_CURVE_STEPS  65536
+#endif
 
 /**
  * |f| sampled twice over one turn: uniformly in theta, for lookups by angle,
@@ -84,8 +88,13 @@ extern const POCurvePreset ff_polaroverture_presets[];
  * theta the running maximum of p * |f(theta - spin * p)| over p turns that
  * into a lookup, so spin costs nothing per frame.
  */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define PO_SPIN_THETAS  64
+#define PO_SPIN_STEPS   32
+#else
 #define PO_SPIN_THETAS  2048
 #define PO_SPIN_STEPS   256
+#endif
 
 typedef struct POSpinMap {
     float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 running maxima
@@ -119,6 +128,27 @@ typedef struct POMask {
     uint16_t *tile_min;     ///< smallest code of each tile
     uint16_t *tile_max;     ///< largest code of each tile
 } POMask;
+
+/** Values of the timing and angle options, shared by polaroverture and polarmask. */
+enum POTiming { PO_TIMING_LINEAR, PO_TIMING_AREA };
+enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
+extern const char *const ff_polaroverture_timing_names[];
+extern const char *const ff_polaroverture_angle_names[];
+
+/**
+ * Parse a named option value: its index in names[] (NULL-terminated).
+ * @return 0, or AVERROR(EINVAL) with an error naming the option and the
+ *         allowed values
+ */
+int ff_polaroverture_parse_name(void *log_ctx, const char *option, const char *value,
+                                const char *const *names, int *result);
+
+/**
+ * Evaluate a start point coordinate, an expression in W and H.
+ * @return 0, or an error naming the option if it does not parse or is not finite
+ */
+int ff_polaroverture_eval_centre(void *log_ctx, const char *option, const char *expr,
+                                 double w, double h, double *value);
 
 /**
  * Find a preset by name.

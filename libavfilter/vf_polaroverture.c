@@ -56,9 +56,7 @@ enum Phase {
     PHASE_AFTER,        ///< the second input passes through
 };
 
-enum Timing     { TIMING_LINEAR, TIMING_AREA };
 enum Easing     { EASING_LINEAR, EASING_IN, EASING_OUT, EASING_INOUT };
-enum Angle      { ANGLE_FULL, ANGLE_HALF };
 enum Transition { TRANSITION_POLAR, TRANSITION_FADE };
 
 typedef struct PolarOvertureContext {
@@ -198,26 +196,7 @@ static int query_formats(const AVFilterContext *ctx,
     return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
 }
 
-/** Parse one of the named options: its index in names[], or an error naming it. */
-static int parse_name(void *log_ctx, const char *option, const char *value,
-                      const char *const *names, int *result)
-{
-    for (int i = 0; names[i]; i++) {
-        if (!strcmp(value, names[i])) {
-            *result = i;
-            return 0;
-        }
-    }
-    av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': allowed values are", option, value);
-    for (int i = 0; names[i]; i++)
-        av_log(log_ctx, AV_LOG_ERROR, "%s %s", i ? "," : "", names[i]);
-    av_log(log_ctx, AV_LOG_ERROR, "\n");
-    return AVERROR(EINVAL);
-}
-
-static const char *const timing_names[]     = { "linear", "area", NULL };
 static const char *const easing_names[]     = { "linear", "in", "out", "inout", NULL };
-static const char *const angle_names[]      = { "full", "half", NULL };
 static const char *const transition_names[] = { "polar", "fade", NULL };
 
 static av_cold int init(AVFilterContext *ctx)
@@ -230,10 +209,10 @@ static av_cold int init(AVFilterContext *ctx)
                s->duration);
         return AVERROR(EINVAL);
     }
-    if ((ret = parse_name(ctx, "timing", s->timing_str, timing_names, &s->timing)) < 0 ||
-        (ret = parse_name(ctx, "easing", s->easing_str, easing_names, &s->easing)) < 0 ||
-        (ret = parse_name(ctx, "angle", s->angle_str, angle_names, &s->angle)) < 0 ||
-        (ret = parse_name(ctx, "transition", s->transition_str, transition_names,
+    if ((ret = ff_polaroverture_parse_name(ctx, "timing", s->timing_str, ff_polaroverture_timing_names, &s->timing)) < 0 ||
+        (ret = ff_polaroverture_parse_name(ctx, "easing", s->easing_str, easing_names, &s->easing)) < 0 ||
+        (ret = ff_polaroverture_parse_name(ctx, "angle", s->angle_str, ff_polaroverture_angle_names, &s->angle)) < 0 ||
+        (ret = ff_polaroverture_parse_name(ctx, "transition", s->transition_str, transition_names,
                           &s->transition)) < 0)
         return ret;
 
@@ -263,30 +242,6 @@ static av_cold void uninit(AVFilterContext *ctx)
     av_frame_free(&s->main_pending);
     av_frame_free(&s->main_last);
     av_frame_free(&s->second_cur);
-}
-
-static int eval_centre(AVFilterContext *ctx, const char *name, const char *expr,
-                       double w, double h, double *value)
-{
-    static const char *const var_names[] = { "W", "H", NULL };
-    const double vars[] = { w, h };
-    AVExpr *e = NULL;
-    int ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, ctx);
-
-    if (ret < 0) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid %s '%s': expected an expression in W and H\n",
-               name, expr);
-        return ret;
-    }
-    *value = av_expr_eval(e, vars, NULL);
-    av_expr_free(e);
-    if (!isfinite(*value)) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid %s '%s': it evaluates to %s, "
-               "a finite number of pixels is required\n", name, expr,
-               isnan(*value) ? "NaN" : *value > 0 ? "+inf" : "-inf");
-        return AVERROR(EINVAL);
-    }
-    return 0;
 }
 
 /** Whether |f| is positive in some direction. */
@@ -338,14 +293,14 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     int nb_jobs = ff_filter_get_nb_threads(ctx);
     POPolarParams pp = {
         .radius     = s->reach * FFMAX(w, h),
-        .half_angle = s->angle == ANGLE_HALF,
+        .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POSpinMap spin = { NULL };
-    enum POCodeMap codes = s->timing == TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR;
+    enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR;
     int ret;
 
-    if ((ret = eval_centre(ctx, "x0", s->x0_str, w, h, &pp.x0)) < 0 ||
-        (ret = eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
+    if ((ret = ff_polaroverture_eval_centre(ctx, "x0", s->x0_str, w, h, &pp.x0)) < 0 ||
+        (ret = ff_polaroverture_eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
         return ret;
 
     ff_polaroverture_curve_sample(s->curve_tab, curve, w, h);
@@ -374,7 +329,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         ff_filter_execute(ctx, mask_tiles_slice, &job, NULL,
                           FFMIN(masks[i].tiles_y, nb_jobs));
     }
-    if (s->timing == TIMING_AREA &&
+    if (s->timing == PO_TIMING_AREA &&
         (ret = ff_polaroverture_area_remap(masks, s->nb_masks)) < 0)
         goto fail;
 
@@ -1038,7 +993,7 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
         free_live(&saved);
         return ret;
     }
-    if ((ret = parse_name(ctx, "easing", s->easing_str, easing_names, &easing)) < 0 ||
+    if ((ret = ff_polaroverture_parse_name(ctx, "easing", s->easing_str, easing_names, &easing)) < 0 ||
         (ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx)) < 0 ||
         (ret = build_masks(ctx, curve, masks)) < 0)
         goto refuse;

@@ -7,6 +7,10 @@
  *       per frame: the sample at byte OFFSET
  *   rawstat fade A B OUT FRAME_BYTES FRAMES
  *       the largest distance of OUT frame j from A + (B - A) * j / (FRAMES - 1)
+ *   rawstat order MAP16 WIPE8 PIXELS FRAMES
+ *       of a gray16le threshold map and FRAMES black-to-white frames with
+ *       p = k / FRAMES: the pixels where "white" disagrees with
+ *       "map <= p * 65535", beyond one code of rounding
  */
 
 #include <math.h>
@@ -80,6 +84,27 @@ int main(int argc, char **argv)
                     worst = d;
             }
         printf("%.4f\n", worst);
+        return 0;
+    }
+    if (argc >= 6 && !strcmp(argv[1], "order")) {
+        size_t sm, sw, n = strtoul(argv[4], NULL, 10);
+        unsigned char *map = load(argv[2], &sm), *wipe = load(argv[3], &sw);
+        int frames = atoi(argv[5]);
+        long off = 0;
+        if (sm < 2 * n || sw < n * frames) {
+            fprintf(stderr, "short input\n");
+            return 2;
+        }
+        for (int k = 0; k < frames; k++)
+            for (size_t i = 0; i < n; i++) {
+                double v = map[2 * i] | map[2 * i + 1] << 8, cut = 65535.0 * k / frames;
+                int white = wipe[k * n + i] > 127;
+                if (k > 0 && fabs(v - cut) > 2.5 && white != (v <= cut))
+                    off++;
+                if (k == 0 && white)    /* p = 0 is all A */
+                    off++;
+            }
+        printf("%ld\n", off);
         return 0;
     }
     fprintf(stderr, "usage: see the comment at the top of rawstat.c\n");

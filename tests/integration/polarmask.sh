@@ -1,0 +1,32 @@
+# polarmask: the threshold map as gray16 frames, a 16-bit PGM luma wipe that
+# agrees with polaroverture's own switching order.
+. "$TOP/tests/integration/lib.sh"
+
+cd "$WORK" || exit 1
+ff -f lavfi -i polarmask=s=320x240:curve=rose3:timing=area -frames:v 1 rose3.pgm
+check_eq "the PGM header: P5, 320 240, maxval 65535" "$(head -c 17 rose3.pgm | tr '\n' ' ')" "P5 320 240 65535 "
+check_eq "the PGM holds 320x240 16-bit samples" "$(stat -c %s rose3.pgm)" $((17 + 320 * 240 * 2))
+
+# gray16 little-endian raw maps
+map() { ff -f lavfi -i "polarmask=s=160x90:$1" -frames:v 1 -f rawvideo -pix_fmt gray16le "$2"; }
+map "curve=circle" circle.raw
+map "curve=cos:x0=20:y0=70" cos.raw
+# samples along the row through the centre of the circle, rightwards
+along() { od -An -v -tu2 -w2 -j $(($2 * 160 * 2 + $3 * 2)) -N $(($4 * 2)) "$1" | tr -d ' '; }
+check "circle: the map grows along the ray from the centre" sh -c \
+    'along() { od -An -v -tu2 -w2 -j $(($2 * 160 * 2 + $3 * 2)) -N $(($4 * 2)) "$1" | tr -d " "; }
+     along "$0" 44 80 80 | awk "NR > 1 && \$1 < prev { exit 1 } { prev = \$1 }"' circle.raw
+check "circle: the centre switches first (value $(along circle.raw 44 80 1))" test "$(along circle.raw 44 80 1)" -lt 100
+check "cos: the map grows along the +x ray from (20, 70)" sh -c \
+    'od -An -v -tu2 -w2 -j $((70 * 160 * 2 + 20 * 2)) -N $((140 * 2)) "$0" | tr -d " " |
+     awk "NR > 1 && \$1 < prev { exit 1 } { prev = \$1 }"' cos.raw
+map "curve=rose3:timing=area" area.raw
+range=$(od -An -v -tu2 -w2 area.raw | tr -d ' ' | sort -n | sed -n '1p;$p' | tr '\n' ' ')
+check "timing=area spans the whole range, 0 .. 65535 (got $range)" sh -c 'set -- $0; [ "$1" -lt 100 ] && [ "$2" -eq 65535 ]' "$range"
+
+# agreement with the filter: at p = k/10 a pixel shows B exactly when its
+# map value is at most about p * 65535 (one code of rounding either way)
+ff -filter_complex "color=c=black:s=160x90:r=25:d=1,format=gray[a];color=c=white:s=160x90:r=25:d=1,format=gray[b];[a][b]polaroverture=curve=cos:x0=20:y0=70:duration=0.4" \
+   -frames:v 10 -f rawvideo wipe.gray
+agree=$(rawstat order cos.raw wipe.gray 14400 10)
+check_eq "polaroverture switches each pixel when the map says (pixels off, frames 0..9)" "$agree" 0
