@@ -16,7 +16,9 @@ along() { od -An -v -tu2 -w2 -j $(($2 * 160 * 2 + $3 * 2)) -N $(($4 * 2)) "$1" |
 check "circle: the map grows along the ray from the centre" sh -c \
     'along() { od -An -v -tu2 -w2 -j $(($2 * 160 * 2 + $3 * 2)) -N $(($4 * 2)) "$1" | tr -d " "; }
      along "$0" 44 80 80 | awk "NR > 1 && \$1 < prev { exit 1 } { prev = \$1 }"' circle.raw
-check "circle: the centre switches first (value $(along circle.raw 44 80 1))" test "$(along circle.raw 44 80 1)" -lt 100
+# the pixel nearest the centre (79.5, 44.5) is 0.707 px away: T = 0.707 / 160
+v=$(along circle.raw 44 80 1)
+check "circle: the pixel by the centre is 65535 * 0.707 / 160 = 290 (got $v)" test "$v" -ge 288 -a "$v" -le 292
 check "cos: the map grows along the +x ray from (20, 70)" sh -c \
     'od -An -v -tu2 -w2 -j $((70 * 160 * 2 + 20 * 2)) -N $((140 * 2)) "$0" | tr -d " " |
      awk "NR > 1 && \$1 < prev { exit 1 } { prev = \$1 }"' cos.raw
