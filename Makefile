@@ -205,3 +205,7 @@ fuzz:
 # the regressions once each, then $(FUZZ_TIME) s of fuzzing from the seeds
 fuzz-run: fuzz
 	@tests/fuzz/run $(FUZZ_BUILDDIR) $(FUZZ_TIME)
+
+.PHONY: gallery
+gallery: ffmpeg
+	@tools/gallery $(BUILDDIR)
