@@ -141,7 +141,7 @@ doc: ffmpeg
 
 install: ffmpeg doc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
-	install -m 755 $(FFMPEG) $(FFPROBE) $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 $(FFMPEG) $(FFPROBE) tools/polaroverture-slideshow $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 $(MANPAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
 
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
@@ -159,7 +159,7 @@ help:
 	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
-	@echo "make install         install ffmpeg, ffprobe and the man page under PREFIX=$(PREFIX)"
+	@echo "make install         install ffmpeg, ffprobe, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
 	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
 	@echo "make check-asan, check-valgrind, fuzz-run   the reliability checks"
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"

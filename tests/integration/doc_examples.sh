@@ -48,6 +48,6 @@ done
 
 # make install puts ffmpeg, ffprobe and the man page under the prefix
 make -s -C "$TOP" install BUILDDIR="$BUILD" PREFIX="$WORK/prefix" >/dev/null 2>&1
-for f in bin/ffmpeg bin/ffprobe share/man/man1/ffmpeg-filters.1; do
+for f in bin/ffmpeg bin/ffprobe bin/polaroverture-slideshow share/man/man1/ffmpeg-filters.1; do
     check "make install: $f" test -s "$WORK/prefix/$f"
 done

@@ -7,6 +7,8 @@
  *       per frame: the sample at byte OFFSET
  *   rawstat fade A B OUT FRAME_BYTES FRAMES
  *       the largest distance of OUT frame j from A + (B - A) * j / (FRAMES - 1)
+ *   rawstat mad A B
+ *       the mean absolute difference of two raw 8-bit files of one size
  *   rawstat order MAP16 WIPE8 PIXELS FRAMES
  *       of a gray16le threshold map and FRAMES black-to-white frames with
  *       p = k / FRAMES: the pixels where "white" disagrees with
@@ -84,6 +86,19 @@ int main(int argc, char **argv)
                     worst = d;
             }
         printf("%.4f\n", worst);
+        return 0;
+    }
+    if (argc >= 4 && !strcmp(argv[1], "mad")) {
+        size_t sa, sb;
+        unsigned char *a = load(argv[2], &sa), *b = load(argv[3], &sb);
+        double sum = 0;
+        if (sa != sb || !sa) {
+            fprintf(stderr, "sizes differ\n");
+            return 2;
+        }
+        for (size_t i = 0; i < sa; i++)
+            sum += abs(a[i] - b[i]);
+        printf("%.3f\n", sum / sa);
         return 0;
     }
     if (argc >= 6 && !strcmp(argv[1], "order")) {
