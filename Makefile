@@ -23,7 +23,7 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          libavfilter/x86/Makefile) \
               tests/fate/polaroverture.mak \
               $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-*) \
-              doc/polaroverture.texi
+              doc/polaroverture.texi doc/polarmask.texi
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --disable-ffplay \

@@ -1,5 +1,5 @@
-# Every command line of doc/polaroverture.texi's examples runs, on inputs
-# made here with the names the examples use.
+# Every command line of the examples in doc/polaroverture.texi and
+# doc/polarmask.texi runs, on inputs made here with the names they use.
 . "$TOP/tests/integration/lib.sh"
 
 cd "$WORK" || exit 1
@@ -9,9 +9,9 @@ ff -filter_complex "testsrc2=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 
 ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
 
 # the lines between @example and @end example, with @@, @{ and @} unescaped
-sed -n '/^@example$/,/^@end example$/p' "$TOP/doc/polaroverture.texi" | grep -v '^@' |
+cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" | sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
-check "the doc has its five examples" test "$(wc -l < examples.txt)" -eq 5
+check "the docs have their six examples" test "$(wc -l < examples.txt)" -eq 6
 
 n=0
 while IFS= read -r line; do
@@ -31,6 +31,7 @@ done < examples.txt
 
 check_eq "the paper's example writes 9 frames" "$(ls frame*.png 2>/dev/null | wc -l | tr -d ' ')" 9
 check_eq "the fade example writes 9 frames" "$(ls fade*.png 2>/dev/null | wc -l | tr -d ' ')" 9
+check "the polarmask example writes a 16-bit PGM" sh -c 'head -c 20 rose3.pgm | grep -q 65535'
 # main until the start, then all 7 s of the second clip
 for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52; do
     got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 "${f%:*}")
@@ -45,6 +46,8 @@ check "man ffmpeg-filters has the polaroverture section" grep -q "^   polarovert
 for opt in curve x0 y0 duration offset reach timing softness easing invert angle spin transition; do
     check "man ffmpeg-filters documents $opt" grep -q "^       $opt$" section.txt
 done
+MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null > manual.txt
+check "man ffmpeg-filters has the polarmask section" grep -q "^   polarmask$" manual.txt
 
 # make install puts ffmpeg, ffprobe and the man page under the prefix
 make -s -C "$TOP" install BUILDDIR="$BUILD" PREFIX="$WORK/prefix" >/dev/null 2>&1
