@@ -49,8 +49,14 @@ done
 MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null > manual.txt
 check "man ffmpeg-filters has the polarmask section" grep -q "^   polarmask$" manual.txt
 
-# make install puts ffmpeg, ffprobe and the man page under the prefix
-make -s -C "$TOP" install BUILDDIR="$BUILD" PREFIX="$WORK/prefix" >/dev/null 2>&1
+# make install puts ffmpeg, ffprobe, the man page and the slideshow tool under
+# the prefix; it is the default build's target (another version's build
+# directory is made by make check-versions with its own settings)
+if [ "$BUILD" != "$TOP/build" ]; then
+    ok "make install # SKIP: tested on the default build"
+    exit 0
+fi
+make -s -C "$TOP" install PREFIX="$WORK/prefix" >/dev/null 2>&1
 for f in bin/ffmpeg bin/ffprobe bin/polaroverture-slideshow share/man/man1/ffmpeg-filters.1; do
     check "make install: $f" test -s "$WORK/prefix/$f"
 done
