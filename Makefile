@@ -26,8 +26,8 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
               doc/polaroverture.texi doc/polarmask.texi
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
-    --disable-autodetect --enable-zlib --disable-ffplay \
-    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
+    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
     --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe,pgm \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
@@ -42,6 +42,10 @@ FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-ne
 
 FFMPEG_CC      ?= gcc
 FFMPEG_TARGETS ?= ffmpeg ffprobe
+# zmqsend sends the zmq filter its commands (a live start)
+ifeq ($(PROFILE),minimal)
+FFMPEG_TARGETS += tools/zmqsend
+endif
 ifeq ($(PROFILE),full)
 FFMPEG_FLAGS := --disable-doc
 else ifeq ($(PROFILE),fuzz)
@@ -49,7 +53,9 @@ FFMPEG_FLAGS := $(FUZZ_FLAGS)
 else
 FFMPEG_FLAGS := $(MINIMAL_FLAGS)
 endif
-FFMPEG_FLAGS += --prefix=$(PREFIX) $(EXTRA_FFMPEG_FLAGS)
+# No --prefix for FFmpeg: it only names where FFmpeg would look for presets,
+# which are not installed, and "make install PREFIX=..." must not rebuild it.
+FFMPEG_FLAGS += $(EXTRA_FFMPEG_FLAGS)
 ifneq ($(CCACHE),)
 FFMPEG_FLAGS += --cc="$(CCACHE) $(FFMPEG_CC)"
 else
@@ -104,7 +110,8 @@ $(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
 ffmpeg: $(STAMP)/configured $(addprefix $(TREE)/,$(TREE_FILES))
 	$(MAKE) -C $(TREE) -j$(NPROC) $(FFMPEG_TARGETS)
 	@mkdir -p $(BIN)
-	@for p in ffmpeg ffprobe; do [ ! -f $(TREE)/$$p ] || cmp -s $(TREE)/$$p $(BIN)/$$p || cp $(TREE)/$$p $(BIN)/$$p; done
+	@for p in ffmpeg ffprobe tools/zmqsend; do b=$(BIN)/$${p#tools/}; \
+	    [ ! -f $(TREE)/$$p ] || cmp -s $(TREE)/$$p $$b || cp $(TREE)/$$p $$b; done
 
 FORCE:
 
@@ -142,6 +149,7 @@ doc: ffmpeg
 install: ffmpeg doc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(FFMPEG) $(FFPROBE) tools/polaroverture-slideshow $(DESTDIR)$(PREFIX)/bin/
+	[ ! -f $(BIN)/zmqsend ] || install -m 755 $(BIN)/zmqsend $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 $(MANPAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
 
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
@@ -159,7 +167,7 @@ help:
 	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
-	@echo "make install         install ffmpeg, ffprobe, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
+	@echo "make install         install ffmpeg, ffprobe, zmqsend, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
 	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
 	@echo "make check-asan, check-valgrind, fuzz-run   the reliability checks"
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
