@@ -11,14 +11,42 @@ ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q
 # the lines between @example and @end example, with @@, @{ and @} unescaped
 cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" | sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
-check "the docs have their six examples" test "$(wc -l < examples.txt)" -eq 6
+check "the docs have their eight command lines" test "$(wc -l < examples.txt)" -eq 8
 
+# the zmq example binds FFmpeg's default port: one run of it at a time
+exec 9>/tmp/polaroverture-zmq-example.lock
 n=0
+live=
 while IFS= read -r line; do
     n=$((n + 1))
     case $line in
+        ffmpeg\ *-re\ *zmq*)
+            # a live run: it waits, in real time, for the next line's command
+            flock 9
+            eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#ffmpeg }" > "example$n.log" 2>&1 </dev/null &
+            live=$!
+            live_n=$n
+            continue ;;
+        *\|\ zmqsend)
+            if [ -z "$live" ]; then
+                notok "example $n follows a live ffmpeg command line"
+                continue
+            fi
+            # two seconds into the main clip, as an operator would
+            sleep 2
+            reply=$(PATH="$BUILD/bin:$PATH" timeout 60 sh -c "$line" 2>&1)
+            check_eq "example $n: zmqsend's reply" "$reply" "0 Success"
+            if wait "$live"; then
+                ok "example $live_n runs live, started by example $n"
+            else
+                notok "example $live_n runs live, started by example $n"
+                sed 's/^/#   /' "example$live_n.log" | head -5
+            fi
+            flock -u 9
+            live=
+            continue ;;
         ffmpeg\ *) ;;
-        *) notok "example $n is an ffmpeg command line"; continue ;;
+        *) notok "example $n is an ffmpeg or zmqsend command line"; continue ;;
     esac
     # the example's own words, run with the built ffmpeg
     if eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#ffmpeg }" > "example$n.log" 2>&1 </dev/null; then
@@ -28,15 +56,21 @@ while IFS= read -r line; do
         sed 's/^/#   /' "example$n.log" | head -5
     fi
 done < examples.txt
+[ -z "$live" ] || notok "the live example $live_n has its zmqsend line"
 
 check_eq "the paper's example writes 9 frames" "$(ls frame*.png 2>/dev/null | wc -l | tr -d ' ')" 9
 check_eq "the fade example writes 9 frames" "$(ls fade*.png 2>/dev/null | wc -l | tr -d ' ')" 9
 check "the polarmask example writes a 16-bit PGM" sh -c 'head -c 20 rose3.pgm | grep -q 65535'
 # main until the start, then all 7 s of the second clip
-for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52; do
+for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52 mask-wipe.mp4:7; do
     got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 "${f%:*}")
     check "${f%:*} lasts ${f#*:} s (got $got)" awk -v g="$got" -v w="${f#*:}" 'BEGIN { exit !(g - w < 0.05 && w - g < 0.05) }'
 done
+# started live about 2 s in: without the command it would wait for the end
+# of the main clip and last 14 s
+got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 live-zmq.mp4)
+check "live-zmq.mp4 started by the command: 7 s of the second clip after 1-6 s of the first (got $got)" \
+    awk -v g="$got" 'BEGIN { exit !(g > 8 && g < 13) }'
 
 # the manual: FFmpeg's ffmpeg-filters page documents the filter
 make -s -C "$BUILD/ffmpeg" doc/ffmpeg-filters.1 >/dev/null 2>&1
@@ -49,14 +83,14 @@ done
 MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null > manual.txt
 check "man ffmpeg-filters has the polarmask section" grep -q "^   polarmask$" manual.txt
 
-# make install puts ffmpeg, ffprobe, the man page and the slideshow tool under
-# the prefix; it is the default build's target (another version's build
-# directory is made by make check-versions with its own settings)
+# make install puts ffmpeg, ffprobe, zmqsend, the man page and the slideshow
+# tool under the prefix; it is the default build's target (another version's
+# build directory is made by make check-versions with its own settings)
 if [ "$BUILD" != "$TOP/build" ]; then
     ok "make install # SKIP: tested on the default build"
     exit 0
 fi
 make -s -C "$TOP" install PREFIX="$WORK/prefix" >/dev/null 2>&1
-for f in bin/ffmpeg bin/ffprobe bin/polaroverture-slideshow share/man/man1/ffmpeg-filters.1; do
+for f in bin/ffmpeg bin/ffprobe bin/zmqsend bin/polaroverture-slideshow share/man/man1/ffmpeg-filters.1; do
     check "make install: $f" test -s "$WORK/prefix/$f"
 done
