@@ -13,6 +13,8 @@
  *       of a gray16le threshold map and FRAMES black-to-white frames with
  *       p = k / FRAMES: the pixels where "white" disagrees with
  *       "map <= p * 65535", beyond one code of rounding
+ *   rawstat diff16 A B FRAME_BYTES
+ *       per frame: the number of 16-bit samples in which A and B differ
  */
 
 #include <math.h>
@@ -120,6 +122,22 @@ int main(int argc, char **argv)
                     off++;
             }
         printf("%ld\n", off);
+        return 0;
+    }
+    if (argc >= 5 && !strcmp(argv[1], "diff16")) {
+        size_t sa, sb;
+        unsigned char *a = load(argv[2], &sa), *b = load(argv[3], &sb);
+        frame = strtoul(argv[4], NULL, 10);
+        if (sa != sb || !frame || frame % 2 || sa % frame) {
+            fprintf(stderr, "sizes differ or are not whole frames\n");
+            return 2;
+        }
+        for (size_t f = 0; f < sa; f += frame) {
+            long differ = 0;
+            for (size_t i = f; i < f + frame; i += 2)
+                differ += a[i] != b[i] || a[i + 1] != b[i + 1];
+            printf("%ld\n", differ);
+        }
         return 0;
     }
     fprintf(stderr, "usage: see the comment at the top of rawstat.c\n");
