@@ -43,11 +43,11 @@ FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-ne
 FFMPEG_CC      ?= gcc
 FFMPEG_TARGETS ?= ffmpeg ffprobe
 # zmqsend sends the zmq filter its commands (a live start)
-ifeq ($(PROFILE),minimal)
+ifneq ($(PROFILE),fuzz)
 FFMPEG_TARGETS += tools/zmqsend
 endif
 ifeq ($(PROFILE),full)
-FFMPEG_FLAGS := --disable-doc
+FFMPEG_FLAGS := --disable-doc --enable-libzmq
 else ifeq ($(PROFILE),fuzz)
 FFMPEG_FLAGS := $(FUZZ_FLAGS)
 else
