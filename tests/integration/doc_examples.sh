@@ -11,7 +11,7 @@ ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q
 # the lines between @example and @end example, with @@, @{ and @} unescaped
 cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" | sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
-check "the docs have their eight command lines" test "$(wc -l < examples.txt)" -eq 8
+check "the docs have their nine command lines" test "$(wc -l < examples.txt)" -eq 9
 
 # the zmq example binds FFmpeg's default port: one run of it at a time
 exec 9>/tmp/polaroverture-zmq-example.lock
