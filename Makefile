@@ -14,6 +14,7 @@ BIN     := $(BUILDDIR)/bin
 STAMP   := $(BUILDDIR)/stamp
 FFMPEG  := $(BIN)/ffmpeg
 FFPROBE := $(BIN)/ffprobe
+ZMQSEND := $(BIN)/zmqsend
 PATCHES := $(sort $(wildcard patches/ffmpeg-$(FFMPEG_API)/*.patch))
 NPROC   := $(shell nproc 2>/dev/null || echo 2)
 
@@ -148,8 +149,7 @@ doc: ffmpeg
 
 install: ffmpeg doc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
-	install -m 755 $(FFMPEG) $(FFPROBE) tools/polaroverture-slideshow $(DESTDIR)$(PREFIX)/bin/
-	[ ! -f $(BIN)/zmqsend ] || install -m 755 $(BIN)/zmqsend $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 $(FFMPEG) $(FFPROBE) $(ZMQSEND) tools/polaroverture-slideshow $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 $(MANPAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
 
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))

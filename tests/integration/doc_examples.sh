@@ -13,6 +13,11 @@ cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" | sed -n '/^@example
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
 check "the docs have their nine command lines" test "$(wc -l < examples.txt)" -eq 9
 
+# run_example N LINE: the example's own words, run with the built ffmpeg
+run_example() {
+    eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${2#ffmpeg }" > "example$1.log" 2>&1 </dev/null
+}
+
 # the zmq example binds FFmpeg's default port: one run of it at a time
 exec 9>/tmp/polaroverture-zmq-example.lock
 n=0
@@ -23,7 +28,7 @@ while IFS= read -r line; do
         ffmpeg\ *-re\ *zmq*)
             # a live run: it waits, in real time, for the next line's command
             flock 9
-            eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#ffmpeg }" > "example$n.log" 2>&1 </dev/null &
+            run_example $n "$line" &
             live=$!
             live_n=$n
             continue ;;
@@ -48,8 +53,7 @@ while IFS= read -r line; do
         ffmpeg\ *) ;;
         *) notok "example $n is an ffmpeg or zmqsend command line"; continue ;;
     esac
-    # the example's own words, run with the built ffmpeg
-    if eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#ffmpeg }" > "example$n.log" 2>&1 </dev/null; then
+    if run_example $n "$line"; then
         ok "example $n runs: $(echo "$line" | cut -c1-70)..."
     else
         notok "example $n runs: $line"

@@ -37,11 +37,12 @@ check_eq "polaroverture switches each pixel when the map says (pixels off, frame
 # 16-bit maskedmerge overflows an int, which UBSan stops): the same wipe as
 # polaroverture's, but for rounding ties at the cut
 S="s=320x240:r=25:d=4"
+frame_bytes=$((320 * 240 * 2))
 ff -filter_complex "testsrc2=$S,format=gray14[a];smptehdbars=$S,format=gray14[b];[a][b]polaroverture=curve=rose3:timing=area:offset=1:duration=2" \
    -frames:v 100 -f rawvideo -pix_fmt gray16le wipe-filter.raw
 ff -filter_complex "testsrc2=$S,format=gray14[a];smptehdbars=$S,format=gray14[b];polarmask=$S:curve=rose3:timing=area,geq=lum='if(lte(lum(X,Y),65535*(T-1)/2),65535,0)',format=gray14[m];[a][b][m]maskedmerge" \
    -f rawvideo -pix_fmt gray16le wipe-mask.raw
-rawstat diff16 wipe-filter.raw wipe-mask.raw $((320 * 240 * 2)) > wipe-diff.txt
+rawstat diff16 wipe-filter.raw wipe-mask.raw $frame_bytes > wipe-diff.txt
 check_eq "maskedmerge by the map has polaroverture's 100 frames" "$(wc -l < wipe-diff.txt | tr -d ' ')" 100
 check_eq "maskedmerge by the map: before and after the wipe the same frames" \
     "$(awk 'NR <= 25 || NR > 75 { n += $1 } END { print n + 0 }' wipe-diff.txt)" 0
@@ -51,7 +52,7 @@ check "maskedmerge by the map: during the wipe at most 1/1000 of the samples dif
 # and the frames compared are a mix: at 2 s, half-way, far from A and from B
 ff -filter_complex "testsrc2=$S,format=gray14" -f rawvideo -pix_fmt gray16le only-a.raw
 ff -filter_complex "smptehdbars=$S,format=gray14" -f rawvideo -pix_fmt gray16le only-b.raw
-from_a=$(rawstat diff16 wipe-mask.raw only-a.raw $((320 * 240 * 2)) | sed -n 51p)
-from_b=$(rawstat diff16 wipe-mask.raw only-b.raw $((320 * 240 * 2)) | sed -n 51p)
+from_a=$(rawstat diff16 wipe-mask.raw only-a.raw $frame_bytes | sed -n 51p)
+from_b=$(rawstat diff16 wipe-mask.raw only-b.raw $frame_bytes | sed -n 51p)
 check "maskedmerge by the map: half-way, a mix of A and B (samples not A: $from_a, not B: $from_b)" \
     test "$from_a" -ge 15000 -a "$from_b" -ge 15000
