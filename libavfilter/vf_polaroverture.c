@@ -58,6 +58,19 @@ enum Phase {
 
 enum Easing     { EASING_LINEAR, EASING_IN, EASING_OUT, EASING_INOUT };
 enum Transition { TRANSITION_POLAR, TRANSITION_FADE };
+enum Align      { ALIGN_START, ALIGN_PTS };
+
+/* a gap in an input's timestamps beyond both of these is a jump */
+#define JUMP_MIN_SECONDS 1
+#define JUMP_MIN_FRAMES  10
+/* the second input's queue in align=start beyond this is warned about */
+#define QUEUE_WARN_SECONDS 5
+
+/* checked by check_reach() so that the message shows the value */
+#define REACH_MIN 1e-6
+#define REACH_MAX 1e6
+/* offset=-1: wait for the start command */
+#define OFFSET_WAIT (-AV_TIME_BASE)
 
 typedef struct PolarOvertureContext {
     const AVClass *class;
@@ -74,6 +87,7 @@ typedef struct PolarOvertureContext {
     char *angle_str;
     double spin;
     char *transition_str;
+    int align;
 
     int timing, easing, angle, transition;  ///< the parsed names
 
@@ -98,6 +112,7 @@ typedef struct PolarOvertureContext {
     int start_requested;        ///< "start" command: begin at the next main frame
     int64_t start_pts;          ///< transition start, AV_NOPTS_VALUE until known
     int64_t duration_pts;
+    int64_t offset_pts;
     int64_t pass_from;          ///< second frames at or after this relative time pass
     int64_t second_first_pts;
     AVFrame *main_pending;      ///< main frame waiting for its output
@@ -108,6 +123,14 @@ typedef struct PolarOvertureContext {
     int64_t second_eof_pts;
     int64_t last_out_pts;
     int props_checked;
+
+    /* per input: timestamps as taken (output time base, moved on after a
+     * backward jump) and the shift that moves them on */
+    int64_t first_in_pts[2];
+    int64_t last_in_pts[2];
+    int64_t last_in_duration[2];
+    int64_t in_shift[2];
+    int queue_warned;
 } PolarOvertureContext;
 
 #define OFFSET(x) offsetof(PolarOvertureContext, x)
@@ -130,7 +153,7 @@ static const AVOption polaroverture_options[] = {
     { "offset", "start of the transition after the main input's first frame; -1: wait for the start command",
       OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000, INT64_MAX / 2, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)",
-      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, TFLAGS },
+      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 0, REACH_MAX, TFLAGS },
     { "timing", "how the shape grows: linear (the paper's, r = p*R*|f|) or area "
                 "(the same shapes, the replaced area growing linearly and ending at p = 1)",
       OFFSET(timing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, FLAGS },
@@ -146,6 +169,12 @@ static const AVOption polaroverture_options[] = {
       OFFSET(spin), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, -1000, 1000, TFLAGS },
     { "transition", "polar (B grows along the curve) or fade (the paper's linear fade of every pixel)",
       OFFSET(transition_str), AV_OPT_TYPE_STRING, { .str = "polar" }, 0, 0, FLAGS },
+    { "align", "how the second input's frames are timed",
+      OFFSET(align), AV_OPT_TYPE_INT, { .i64 = ALIGN_START }, 0, ALIGN_PTS, FLAGS, .unit = "align" },
+        { "start", "the second input starts at the transition, as in xfade (files)",
+          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_START }, 0, 0, FLAGS, .unit = "align" },
+        { "pts", "paired with the main input by timestamp, earlier frames dropped (live feeds)",
+          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_PTS }, 0, 0, FLAGS, .unit = "align" },
     { NULL }
 };
 
@@ -199,10 +228,28 @@ static int query_formats(const AVFilterContext *ctx,
 static const char *const easing_names[]     = { "linear", "in", "out", "inout", NULL };
 static const char *const transition_names[] = { "polar", "fade", NULL };
 
+static int check_reach(AVFilterContext *ctx, double reach)
+{
+    if (!(reach >= REACH_MIN && reach <= REACH_MAX)) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid reach %g: it must be between %g and %g\n",
+               reach, REACH_MIN, REACH_MAX);
+        return AVERROR(EINVAL);
+    }
+    return 0;
+}
+
 static av_cold int init(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
     int ret;
+
+    if (s->offset < 0 && s->offset != OFFSET_WAIT) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid offset %g s: it must be >= 0, or -1 to wait "
+               "for the start command\n", s->offset / (double)AV_TIME_BASE);
+        return AVERROR(EINVAL);
+    }
+    if ((ret = check_reach(ctx, s->reach)) < 0)
+        return ret;
 
     if (s->duration <= 0) {
         av_log(ctx, AV_LOG_ERROR, "Invalid duration %"PRId64" us: it must be > 0\n",
@@ -219,6 +266,8 @@ static av_cold int init(AVFilterContext *ctx)
     s->start_pts = AV_NOPTS_VALUE;
     s->second_first_pts = AV_NOPTS_VALUE;
     s->last_out_pts = AV_NOPTS_VALUE;
+    for (int i = 0; i < 2; i++)
+        s->first_in_pts[i] = s->last_in_pts[i] = AV_NOPTS_VALUE;
 
     return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
 }
@@ -249,6 +298,15 @@ static int curve_has_direction(const POCurve *curve)
 {
     for (int i = 0; i <= PO_CURVE_STEPS; i++)
         if (curve->dir[i] > 0)
+            return 1;
+    return 0;
+}
+
+/** Whether some sample switches before p = 1. */
+static int switches_early(const POMask *m)
+{
+    for (int k = 0; k < m->tiles_x * m->tiles_y; k++)
+        if (m->tile_min[k] < PO_CODE_ONE)
             return 1;
     return 0;
 }
@@ -296,6 +354,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POSpinMap spin = { NULL };
+    int has_direction;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR;
     int ret;
 
@@ -304,7 +363,8 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         return ret;
 
     ff_polaroverture_curve_sample(s->curve_tab, curve, w, h);
-    if (!curve_has_direction(s->curve_tab))
+    has_direction = curve_has_direction(s->curve_tab);
+    if (!has_direction)
         av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every direction: "
                "nothing switches before the transition ends, which is a cut\n");
     if (s->spin) {
@@ -329,6 +389,10 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         ff_filter_execute(ctx, mask_tiles_slice, &job, NULL,
                           FFMIN(masks[i].tiles_y, nb_jobs));
     }
+    if (has_direction && s->transition == TRANSITION_POLAR && !switches_early(&masks[0]))
+        av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition ends, which "
+               "is a cut: the start point (x0 %g, y0 %g) is too far from the frame for "
+               "reach %g\n", pp.x0, pp.y0, s->reach);
     if (s->timing == PO_TIMING_AREA &&
         (ret = ff_polaroverture_area_remap(masks, s->nb_masks)) < 0)
         goto fail;
@@ -352,6 +416,24 @@ static AVRational common_time_base(AVRational a, AVRational b)
     if (av_reduce(&tb.num, &tb.den, av_gcd(an, bn), (int64_t)a.den * b.den, INT_MAX))
         return tb;
     return AV_TIME_BASE_Q;
+}
+
+/* Largest timestamp distance used: sums of a few of them stay in int64_t. */
+#define MAX_TICKS (INT64_MAX / 8)
+
+/** A duration option in output ticks, or an error if it cannot be represented. */
+static int to_ticks(AVFilterContext *ctx, const char *option, int64_t us, int64_t *ticks)
+{
+    AVRational tb = ctx->outputs[0]->time_base;
+
+    *ticks = av_rescale_q(us, AV_TIME_BASE_Q, tb);
+    if (*ticks < 0 || *ticks > MAX_TICKS) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid %s %g s: in the output time base %d/%d it "
+               "must be at most %g s\n", option, us / (double)AV_TIME_BASE, tb.num, tb.den,
+               (double)MAX_TICKS * tb.num / tb.den);
+        return AVERROR(EINVAL);
+    }
+    return 0;
 }
 
 static int config_output(AVFilterLink *outlink)
@@ -405,8 +487,17 @@ static int config_output(AVFilterLink *outlink)
      * that p = k / n is exact, as the paper's frames need */
     av_reduce(&duration_q.num, &duration_q.den, s->duration, AV_TIME_BASE, INT_MAX);
     s->progress_step = av_div_q(outlink->time_base, duration_q);
-    s->duration_pts  = av_rescale_q(s->duration, AV_TIME_BASE_Q, outlink->time_base);
-    s->pass_from     = s->duration_pts;
+    if ((ret = to_ticks(ctx, "duration", s->duration, &s->duration_pts)) < 0 ||
+        (ret = to_ticks(ctx, "offset", FFMAX(s->offset, 0), &s->offset_pts)) < 0)
+        return ret;
+    s->pass_from = s->duration_pts;
+
+    av_log(ctx, AV_LOG_VERBOSE, "%dx%d %s, time base %d/%d, %s kernels, %d slice threads\n",
+           outlink->w, outlink->h, av_get_pix_fmt_name(outlink->format),
+           outlink->time_base.num, outlink->time_base.den,
+           s->dsp.select_codes == select_codes_8_c ||
+           s->dsp.select_codes == select_codes_16_c ? "C" : "SIMD",
+           ff_filter_get_nb_threads(ctx));
     return 0;
 }
 
@@ -554,6 +645,79 @@ static int64_t to_out(AVFilterContext *ctx, int in, int64_t ts)
     return av_rescale_q(ts, ctx->inputs[in]->time_base, ctx->outputs[0]->time_base);
 }
 
+static int64_t to_in(AVFilterContext *ctx, int in, int64_t ts)
+{
+    return av_rescale_q(ts, ctx->outputs[0]->time_base, ctx->inputs[in]->time_base);
+}
+
+static double seconds(AVFilterContext *ctx, int64_t ts)
+{
+    return ts * av_q2d(ctx->outputs[0]->time_base);
+}
+
+/** The time from one frame of input 'in' to the next, in output ticks. */
+static int64_t frame_step(AVFilterContext *ctx, int in)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVRational rate = ff_filter_link(ctx->inputs[in])->frame_rate;
+
+    if (s->last_in_duration[in] > 0)
+        return s->last_in_duration[in];
+    if (rate.num > 0 && rate.den > 0)
+        return FFMAX(1, av_rescale_q(1, av_inv_q(rate), ctx->outputs[0]->time_base));
+    return 1;
+}
+
+/**
+ * Timestamp discontinuities of input 'in'. A frame that goes back (or
+ * repeats a timestamp) is moved, with all that follow, to come one frame
+ * after the previous one: the output's timestamps must increase. A jump
+ * forward keeps its timestamps, but on the main input it is not counted as
+ * time of the timeline: the transition starts and advances as if the frames
+ * had followed on, and does not turn into a cut.
+ */
+static void follow_on(AVFilterContext *ctx, int in, AVFrame *f)
+{
+    PolarOvertureContext *s = ctx->priv;
+    const char *name = in ? "second" : "main";
+    int64_t last = s->last_in_pts[in], step, gap;
+
+    f->pts += s->in_shift[in];
+    if (s->first_in_pts[in] == AV_NOPTS_VALUE) {
+        s->first_in_pts[in] = f->pts;
+        /* ffmpeg starts inputs at 0; a filter graph that ffmpeg rebuilt
+         * mid-stream starts later, and this instance knows nothing of the
+         * timeline its predecessor ran */
+        if (s->align == ALIGN_START && seconds(ctx, f->pts) >= JUMP_MIN_SECONDS)
+            av_log(ctx, AV_LOG_WARNING, "The %s input starts at %.3f s. If ffmpeg "
+                   "reconfigured the filter graph because an input changed size or "
+                   "format, the transition's timeline starts over here: keep the "
+                   "inputs constant with -reinit_filter 0 and scale,format filters "
+                   "before this one\n", name, seconds(ctx, f->pts));
+    }
+    if (last != AV_NOPTS_VALUE) {
+        step = frame_step(ctx, in);
+        gap  = f->pts - last;
+        if (gap <= 0) {
+            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps go back by %.3f s at "
+                   "%.3f s; its frames are moved on to follow the previous one\n",
+                   name, seconds(ctx, step - gap), seconds(ctx, last));
+            s->in_shift[in] += last + step - f->pts;
+            f->pts = last + step;
+        } else if (gap > step * JUMP_MIN_FRAMES &&
+                   seconds(ctx, gap) > JUMP_MIN_SECONDS) {
+            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps jump forward by "
+                   "%.3f s at %.3f s%s\n", name, seconds(ctx, gap - step), seconds(ctx, last),
+                   in || s->phase == PHASE_AFTER ? "" :
+                   "; the jump does not count as time of the transition");
+            if (!in && s->phase != PHASE_AFTER && s->start_pts != AV_NOPTS_VALUE)
+                s->start_pts += gap - step;
+        }
+    }
+    s->last_in_pts[in] = f->pts;
+    s->last_in_duration[in] = f->duration;
+}
+
 /**
  * Check a frame just taken from input 'in' and move its timestamps to the
  * output time base.
@@ -573,8 +737,24 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
                name, outlink->w, outlink->h, f->width, f->height);
         return AVERROR(EINVAL);
     }
+    /* the masks and kernels are laid out for the configured format */
+    if (f->format != outlink->format) {
+        av_log(ctx, AV_LOG_ERROR, "The %s input changed pixel format from %s to %s "
+               "mid-stream; convert it before this filter (scale,format=%s) to keep it constant\n",
+               name, av_get_pix_fmt_name(outlink->format), av_get_pix_fmt_name(f->format),
+               av_get_pix_fmt_name(outlink->format));
+        return AVERROR(EINVAL);
+    }
     f->pts = to_out(ctx, in, f->pts);
     f->duration = to_out(ctx, in, f->duration);
+    if (f->pts < -MAX_TICKS || f->pts > MAX_TICKS) {
+        av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp (%"PRId64" in %d/%d) "
+               "too large for the output time base\n", name,
+               to_in(ctx, in, f->pts), ctx->inputs[in]->time_base.num,
+               ctx->inputs[in]->time_base.den);
+        return AVERROR(EINVAL);
+    }
+    follow_on(ctx, in, f);
     return 0;
 }
 
@@ -626,10 +806,13 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b
     return ff_filter_frame(outlink, out);
 }
 
-/** Time of a second-input frame since that input's first frame. */
+/**
+ * Time of a second-input frame on the transition's clock: since that input's
+ * first frame (align=start), or since the transition's start (align=pts).
+ */
 static int64_t second_time(const PolarOvertureContext *s, int64_t pts)
 {
-    return pts - s->second_first_pts;
+    return pts - (s->align == ALIGN_PTS ? s->start_pts : s->second_first_pts);
 }
 
 /** Take the second input's status if it has ended. */
@@ -641,7 +824,7 @@ static void check_second_eof(AVFilterContext *ctx)
 
     if (!s->second_eof && ff_inlink_acknowledge_status(ctx->inputs[1], &status, &pts)) {
         s->second_eof = 1;
-        s->second_eof_pts = to_out(ctx, 1, pts);
+        s->second_eof_pts = to_out(ctx, 1, pts) + s->in_shift[1];
     }
 }
 
@@ -677,7 +860,8 @@ static int sync_second(AVFilterContext *ctx, int64_t t)
     int ret;
 
     for (;;) {
-        if (s->second_cur && second_time(s, s->second_cur->pts) == t)
+        /* a first frame later than t is the earliest there will be */
+        if (s->second_cur && second_time(s, s->second_cur->pts) >= t)
             return 1;
         if (ff_inlink_queued_frames(secondlink)) {
             const AVFrame *next = ff_inlink_peek_frame(secondlink, 0);
@@ -710,6 +894,62 @@ static int next_second(AVFilterContext *ctx)
     if (s->second_eof)
         return AVERROR_EOF;
     ff_inlink_request_frame(ctx->inputs[1]);
+    return 0;
+}
+
+/**
+ * Before the transition, as main passes at time pts. align=pts: the second
+ * input's frames up to then are dropped as they come, but for the latest,
+ * which the transition's first frame may pair with; so memory stays bounded
+ * however long the wait. align=start: the second input waits for the
+ * transition; a queue that keeps growing is worth a warning.
+ */
+static int wait_second(AVFilterContext *ctx, int64_t pts)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *secondlink = ctx->inputs[1];
+    size_t queued = ff_inlink_queued_frames(secondlink);
+    int ret;
+
+    if (s->align == ALIGN_START) {
+        if (!s->queue_warned && queued > 1) {
+            const AVFrame *first = ff_inlink_peek_frame(secondlink, 0);
+            const AVFrame *last  = ff_inlink_peek_frame(secondlink, queued - 1);
+            double span = seconds(ctx, to_out(ctx, 1, last->pts - first->pts));
+
+            if (span > QUEUE_WARN_SECONDS) {
+                av_log(ctx, AV_LOG_WARNING, "%zu frames (%.1f s) of the second input are "
+                       "queued for the transition and the queue grows with the wait; "
+                       "for a live feed or a copy of the main input use align=pts\n",
+                       queued, span);
+                s->queue_warned = 1;
+            }
+        }
+        return 0;
+    }
+
+    while ((queued = ff_inlink_queued_frames(secondlink))) {
+        const AVFrame *next = ff_inlink_peek_frame(secondlink, 0);
+        const AVFrame *last = ff_inlink_peek_frame(secondlink, queued - 1);
+        int64_t ahead = to_out(ctx, 1, next->pts) + s->in_shift[1] - pts;
+
+        if (s->second_cur && ahead > 0) {
+            /* frames ahead of main wait for it, within bounds */
+            if (seconds(ctx, to_out(ctx, 1, last->pts) + s->in_shift[1] - pts) <=
+                QUEUE_WARN_SECONDS)
+                return 0;
+            if (!s->queue_warned)
+                av_log(ctx, AV_LOG_WARNING, "The second input runs more than %d s ahead "
+                       "of the main input; align=pts pairs them by timestamp, so its "
+                       "early frames are dropped\n", QUEUE_WARN_SECONDS);
+            s->queue_warned = 1;
+        }
+        if ((ret = consume_second(ctx)) < 0)
+            return ret;
+    }
+    check_second_eof(ctx);
+    if (!s->second_eof)
+        ff_inlink_request_frame(secondlink);
     return 0;
 }
 
@@ -831,9 +1071,15 @@ static int activate_main_ended(AVFilterContext *ctx)
             ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
             return 0;
         }
-        /* both inputs have ended: hold both last frames to finish */
+        /* both inputs have ended: hold both last frames to finish, up to
+         * the p = 1 frame */
+        if (s->last_out_pts - s->start_pts >= s->duration_pts)
+            return enter_after(ctx);
         duration = hold_step(ctx);
         t = s->last_out_pts - s->start_pts + duration;
+        ret = output_blend(ctx, s->main_last, s->second_cur, t, s->start_pts + t, duration);
+        ff_filter_set_ready(ctx, 100);
+        return ret;
     }
 
     if (t >= s->duration_pts)
@@ -865,7 +1111,7 @@ static int activate(AVFilterContext *ctx)
             return ret;
         if (!s->main_pending && ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
             s->main_eof = 1;
-            s->main_eof_pts = to_out(ctx, 0, pts);
+            s->main_eof_pts = to_out(ctx, 0, pts) + s->in_shift[0];
         }
     }
 
@@ -874,13 +1120,14 @@ static int activate(AVFilterContext *ctx)
         if (s->phase == PHASE_BEFORE) {
             if (s->start_requested)
                 s->start_pts = frame->pts;
-            else if (s->start_pts == AV_NOPTS_VALUE && s->offset >= 0)
-                s->start_pts = frame->pts + av_rescale_q(s->offset, AV_TIME_BASE_Q,
-                                                         outlink->time_base);
+            else if (s->start_pts == AV_NOPTS_VALUE && s->offset != OFFSET_WAIT)
+                s->start_pts = frame->pts + s->offset_pts;
         }
 
         if (s->phase == PHASE_BEFORE &&
             (s->start_pts == AV_NOPTS_VALUE || frame->pts < s->start_pts)) {
+            if ((ret = wait_second(ctx, frame->pts)) < 0)
+                return ret;
             av_frame_free(&s->main_last);
             if (!(s->main_last = av_frame_clone(frame)))
                 return AVERROR(ENOMEM);
@@ -892,10 +1139,8 @@ static int activate(AVFilterContext *ctx)
 
         s->phase = PHASE_TRANSITION;
         t = frame->pts - s->start_pts;
-        if (t >= s->duration_pts)
-            return enter_after(ctx);
-
-        ret = sync_second(ctx, t);
+        /* at the end, only up to the frame before the second takes over */
+        ret = sync_second(ctx, FFMIN(t, s->pass_from - 1));
         if (ret == AVERROR_EOF) {
             av_log(ctx, AV_LOG_WARNING, "The second input ended without any frame\n");
             ff_outlink_set_status(outlink, AVERROR_EOF, frame->pts);
@@ -903,6 +1148,15 @@ static int activate(AVFilterContext *ctx)
         }
         if (ret <= 0)
             return ret;
+        if (t >= s->duration_pts) {
+            /* a second input that has ended is held for the p = 1 frame */
+            if (s->second_eof && !ff_inlink_queued_frames(ctx->inputs[1]) &&
+                second_time(s, s->second_cur->pts) < s->pass_from &&
+                (ret = output_blend(ctx, frame, s->second_cur, t, frame->pts,
+                                    frame->duration)) < 0)
+                return ret;
+            return enter_after(ctx);
+        }
 
         ret = output_blend(ctx, frame, s->second_cur, t, frame->pts, frame->duration);
         av_frame_free(&s->main_last);
@@ -918,6 +1172,8 @@ static int activate(AVFilterContext *ctx)
     FF_FILTER_FORWARD_WANTED(outlink, mainlink);
     return FFERROR_NOT_READY;
 }
+
+#define LIVE_COMMANDS "curve, x0, y0, reach, softness, easing, invert, spin and start"
 
 /** Options a command may change, saved so that a refused value is undone. */
 typedef struct LiveOptions {
@@ -974,6 +1230,7 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
     POMask masks[2] = { { 0 } };
     AVExpr *curve = NULL;
     LiveOptions saved;
+    const AVOption *opt;
     int easing = s->easing, ret;
 
     if (!strcmp(cmd, "start")) {
@@ -985,9 +1242,18 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
         return 0;
     }
 
+    opt = av_opt_find(s, cmd, NULL, 0, 0);
+    if (!opt || !(opt->flags & AV_OPT_FLAG_RUNTIME_PARAM)) {
+        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands are "
+               LIVE_COMMANDS "\n", cmd, args ? args : "",
+               opt ? "this option cannot change at run time" : "no such command");
+        return AVERROR(ENOSYS);
+    }
+
     if ((ret = save_live(s, &saved)) < 0)
         return ret;
-    if ((ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags)) < 0)
+    if ((ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags)) < 0 ||
+        (ret = check_reach(ctx, s->reach)) < 0)
         goto refuse;
     if (!ctx->outputs[0]->w) {   /* not configured yet: config_output will build */
         free_live(&saved);
@@ -1007,8 +1273,8 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
     return 0;
 
 refuse:
-    av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused; the previous value is kept\n",
-           cmd, args ? args : "");
+    av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused (%s); the previous value is kept\n",
+           cmd, args ? args : "", av_err2str(ret));
     av_expr_free(curve);
     restore_live(s, &saved);
     if (ctx->outputs[0]->w)    /* the curve table holds the refused curve */

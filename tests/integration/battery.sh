@@ -50,7 +50,7 @@ run_ok "different time bases" 25 "" \
 # early ends: main before the transition, second during it, second empty
 run_ok "main ends before the transition" 40 "" \
     "testsrc2=s=$S:r=25:d=0.4[a];smptehdbars=s=$S:r=25:d=1.2[b];[a][b]polaroverture=offset=2:duration=0.4"
-run_ok "second ends during the transition" 20 "" \
+run_ok "second ends during the transition: held up to the p = 1 frame" 21 "" \
     "testsrc2=s=$S:r=25:d=2[a];smptehdbars=s=$S:r=25:d=0.2[b];[a][b]polaroverture=offset=0.4:duration=0.4"
 run_ok "empty second input: main until the transition, with a warning" 10 \
     "The second input ended without any frame" \

@@ -36,9 +36,35 @@ for cmd in "curve cos(" "softness 2" "easing fast" "x0 0/0" "curve nothing"; do
     rc=$?
     awk -F', *' '/^[0-9]/ { print $2, $6 }' "$WORK/refused.txt" > "$WORK/refused.crc"
     check_eq "refused '$cmd': exit status 0, the stream goes on" $rc 0
-    check "refused '$cmd': an error says so" sh -c 'echo "$0" | grep -qF "Command '"'"'$1'"'"' refused; the previous value is kept"' "$log" "$cmd"
+    check "refused '$cmd': an error says why" sh -c 'echo "$0" | grep -q "Command '"'"'$1'"'"' refused (.*); the previous value is kept"' "$log" "$cmd"
     check_eq "refused '$cmd': output as without it" "$(frames_of refused 0 61)" "$(frames_of base 0 61)"
 done
+
+# commands that are not live options: refused, saying why and what is
+for cmd in "duration 2" "timing area" "angle half" "transition fade" "align pts" "speed 2"; do
+    name=${cmd%% *}
+    printf '%s\n' "0.6 polaroverture $cmd;" > "$WORK/cmds.txt"
+    log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel error -filter_complex \
+          "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8" \
+          -bitexact -f framecrc "$WORK/refused.txt" 2>&1 | sed 's/^\[[^]]*\] //' | head -n 1)
+    awk -F', *' '/^[0-9]/ { print $2, $6 }' "$WORK/refused.txt" > "$WORK/refused.crc"
+    if [ "$name" = speed ]; then why="no such command"; else why="this option cannot change at run time"; fi
+    check_eq "refused '$cmd': the error says why" "$log" \
+        "Command '$cmd' refused: $why; the commands are curve, x0, y0, reach, softness, easing, invert, spin and start"
+    check_eq "refused '$cmd': output as without it" "$(frames_of refused 0 61)" "$(frames_of base 0 61)"
+done
+
+# a refused value is shown as it was given
+printf '%s\n' "0.6 polaroverture reach 1e-7;" > "$WORK/cmds.txt"
+log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel error -filter_complex \
+      "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8" \
+      -f null - 2>&1)
+check "refused 'reach 1e-7': the error shows the value" sh -c 'echo "$0" | grep -qF "Invalid reach 1e-07: it must be between 1e-06 and 1e+06"' "$log"
+
+# a start point so far away that nothing switches before the end is a cut: warned
+log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel warning -filter_complex \
+      "testsrc2=s=$S:r=25:d=1[a];smptehdbars=s=$S:r=25:d=1[b];[a][b]polaroverture=x0=1e300:duration=0.4" -f null - 2>&1)
+check "x0=1e300: the cut is warned about" sh -c 'echo "$0" | grep -qF "Nothing switches before the transition ends, which is a cut: the start point (x0 1e+300, y0 23.5) is too far from the frame for reach 1"' "$log"
 
 # start: offset=-1 waits for the command; it starts at the next main frame (20)
 printf '%s\n' "0.8 polaroverture start;" > "$WORK/cmds.txt"

@@ -41,6 +41,10 @@ while IFS= read -r line; do
             sleep 2
             reply=$(PATH="$BUILD/bin:$PATH" timeout 60 sh -c "$line" 2>&1)
             check_eq "example $n: zmqsend's reply" "$reply" "0 Success"
+            # the transition (1 s) is over, the second clip plays: commands are still answered
+            sleep 2
+            reply=$(echo "polaroverture softness 0.1" | PATH="$BUILD/bin:$PATH" timeout 20 zmqsend 2>&1)
+            check_eq "example $live_n: a command after the transition is answered" "$reply" "0 Success"
             if wait "$live"; then
                 ok "example $live_n runs live, started by example $n"
             else
@@ -81,7 +85,7 @@ make -s -C "$BUILD/ffmpeg" doc/ffmpeg-filters.1 >/dev/null 2>&1
 MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null |
     sed -n '/^   polaroverture$/,/^   pp7*$/p' > section.txt
 check "man ffmpeg-filters has the polaroverture section" grep -q "^   polaroverture$" section.txt
-for opt in curve x0 y0 duration offset reach timing softness easing invert angle spin transition; do
+for opt in curve x0 y0 duration offset reach timing softness easing invert angle spin transition align; do
     check "man ffmpeg-filters documents $opt" grep -q "^       $opt$" section.txt
 done
 MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null > manual.txt

@@ -28,7 +28,11 @@ expect_error "NaN centre" "Invalid x0 '0/0': it evaluates to NaN, a finite numbe
     "${G}polaroverture=x0=0/0"
 expect_error "centre with an unknown variable" "Invalid y0 'Z/2': expected an expression in W and H" \
     "${G}polaroverture=y0=Z/2"
-expect_error "reach 0" "for parameter 'reach' out of range" "${G}polaroverture=reach=0"
+expect_error "reach 0" "Invalid reach 0: it must be between 1e-06 and 1e+06" "${G}polaroverture=reach=0"
+expect_error "reach 1e-7 shows the value" "Invalid reach 1e-07: it must be between 1e-06 and 1e+06" \
+    "${G}polaroverture=reach=1e-7"
+expect_error "offset between -1 and 0" \
+    "Invalid offset -0.5 s: it must be >= 0, or -1 to wait for the start command" "${G}polaroverture=offset=-0.5"
 expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite number of pixels is required" \
     "${G}polaroverture=x0=1/0"
 expect_error "unknown timing" "Invalid timing 'fast': allowed values are linear, area" "${G}polaroverture=timing=fast"

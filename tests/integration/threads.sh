@@ -1,8 +1,13 @@
 # Slice threading: the output does not depend on the number of threads.
 . "$TOP/tests/integration/lib.sh"
 
+# md5_of THREADS GRAPH: the frames' md5s; fails unless the filter ran with
+# THREADS slice threads (-filter_complex_threads is the setting that reaches
+# a -filter_complex graph; the filter logs its count at verbose level)
 md5_of() {
-    ff -filter_threads "$1" -filter_complex "$2" -bitexact -f framemd5 - | grep -v '^#'
+    ff -loglevel verbose -filter_complex_threads "$1" -filter_complex "$2" -bitexact \
+        -f framemd5 - 2>"$WORK/threads.log" | grep -v '^#'
+    grep -q "polaroverture.* $1 slice threads$" "$WORK/threads.log" || echo "ran without $1 threads"
 }
 
 # every format family, hard and soft edges, 1, 2, 3 and 8 threads
@@ -29,7 +34,10 @@ for fmt in yuv420p yuv444p12 gbrap16; do
     for opts in "curve=rose3:x0=W/3:duration=0.5" "curve=cardioid:softness=0.3:invert=1:duration=0.5"; do
         g="testsrc2=s=642x360:r=25:d=0.6,format=$fmt[a];color=c=0x3060a080:s=642x360:r=25:d=0.6,format=$fmt[b];[a][b]polaroverture=$opts"
         simd=$(md5_of 1 "$g")
-        plain=$(ff -cpuflags 0 -filter_threads 1 -filter_complex "$g" -bitexact -f framemd5 - | grep -v '^#')
+        plain=$(ff -loglevel verbose -cpuflags 0 -filter_complex_threads 1 -filter_complex "$g" \
+                -bitexact -f framemd5 - 2>"$WORK/cpuflags.log" | grep -v '^#')
+        grep -q "polaroverture.* C kernels" "$WORK/cpuflags.log" || plain="ran with SIMD"
+        grep -q "polaroverture.* SIMD kernels" "$WORK/threads.log" || simd="ran without SIMD"
         if [ -n "$simd" ] && [ "$simd" = "$plain" ]; then
             ok "$fmt, $opts: SIMD and C give identical frames"
         else

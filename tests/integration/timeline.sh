@@ -54,15 +54,30 @@ check_eq "main ends mid-transition: timestamps 0..61" "$(pts_list)" "$(seq_list 
 check_eq "main ends mid-transition: second passes after" \
     "$(crc_at "$WORK/out.crc" 61)" "$(crc_at "$WORK/second.crc" 49)"
 
-# second ends during the transition: held until the end, then the output ends
+# second ends during the transition: held until the end, the p = 1 frame
+# (all second) included, then the output ends
 run "$MAIN:d=2[a];$SECOND:d=0.2[b];[a][b]polaroverture=offset=0.48:duration=0.4"
-check_eq "second ends mid-transition: 22 frames" "$(frames)" 22
-check_eq "second ends mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_list 0 21)"
+check_eq "second ends mid-transition: 23 frames" "$(frames)" 23
+check_eq "second ends mid-transition: timestamps 0..22" "$(pts_list)" "$(seq_list 0 22)"
+check_eq "second ends mid-transition: the last frame is second's last, held" \
+    "$(crc_at "$WORK/out.crc" 22)" "$(crc_at "$WORK/second.crc" 4)"
+
+# the same as a normal run's first 38 frames, which end with the completed wipe
+run "$MAIN:d=2[a];$SECOND:d=2[b];[a][b]polaroverture=offset=0.48:duration=1"
+head -n 37 "$WORK/out.crc" > "$WORK/normal.crc"
+run "$MAIN:d=2[a];$SECOND:d=0.4[b];[a][b]polaroverture=offset=0.48:duration=1"
+check_eq "second of 0.4 s, duration 1: 38 frames, ending at p = 1" "$(frames)" 38
+check_eq "second of 0.4 s, duration 1: the first 37 as a normal run's" \
+    "$(head -n 37 "$WORK/out.crc")" "$(cat "$WORK/normal.crc")"
+check_eq "second of 0.4 s, duration 1: the p = 1 frame is second's last" \
+    "$(crc_at "$WORK/out.crc" 37)" "$(crc_at "$WORK/second.crc" 9)"
 
 # both end during the transition: both held, the transition completes
 run "$MAIN:d=0.56[a];$SECOND:d=0.08[b];[a][b]polaroverture=offset=0.48:duration=0.4"
-check_eq "both end mid-transition: 22 frames" "$(frames)" 22
-check_eq "both end mid-transition: timestamps 0..21" "$(pts_list)" "$(seq_list 0 21)"
+check_eq "both end mid-transition: 23 frames" "$(frames)" 23
+check_eq "both end mid-transition: timestamps 0..22" "$(pts_list)" "$(seq_list 0 22)"
+check_eq "both end mid-transition: the p = 1 frame is second's last" \
+    "$(crc_at "$WORK/out.crc" 22)" "$(crc_at "$WORK/second.crc" 1)"
 
 # different frame rates and time bases, which xfade refuses: main 25 fps in
 # 1/25, second 50 fps in 1/1000; the output uses 1/1000, exact for both
