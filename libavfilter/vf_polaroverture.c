@@ -405,17 +405,46 @@ fail:
     return ret;
 }
 
-/** The finest time base in which both inputs' timestamps are exact. */
-static AVRational common_time_base(AVRational a, AVRational b)
-{
-    AVRational tb;
-    int64_t an = (int64_t)a.num * b.den, bn = (int64_t)b.num * a.den;
+/* MPEG-4 Part 2 takes time base denominators up to 65535, the strictest
+ * limit of the common encoders; the output's stays within it when the
+ * inputs' differ. 1/60000 holds 24, 25, 30, 50 and 60 fps and 29.97 exactly,
+ * any other timestamp within 8 us. */
+#define TB_MAX_DEN      65535
+#define TB_FALLBACK_DEN 60000
 
-    if (!av_cmp_q(a, b))
-        return a;
-    if (av_reduce(&tb.num, &tb.den, av_gcd(an, bn), (int64_t)a.den * b.den, INT_MAX))
+/**
+ * The inputs' time base if they share it; else the finest in which both
+ * inputs' timestamps are exact, if encoders take it; else the main input's
+ * if the second input's frames stay apart in it; else 1/60000.
+ */
+static AVRational output_time_base(AVFilterContext *ctx)
+{
+    AVRational main_tb = ctx->inputs[0]->time_base, second_tb = ctx->inputs[1]->time_base;
+    AVRational second_rate = ff_filter_link(ctx->inputs[1])->frame_rate;
+    AVRational tb;
+
+    if (!av_cmp_q(main_tb, second_tb))
+        return main_tb;
+    tb = av_gcd_q(main_tb, second_tb, TB_MAX_DEN, (AVRational){ 0, 1 });
+    if (tb.num)
         return tb;
-    return AV_TIME_BASE_Q;
+    if (main_tb.den <= TB_MAX_DEN && second_rate.num > 0 && second_rate.den > 0 &&
+        av_cmp_q(av_inv_q(second_rate), main_tb) >= 0)
+        return main_tb;
+    return (AVRational){ 1, TB_FALLBACK_DEN };
+}
+
+/**
+ * The inputs' frame rate; if they differ, the faster one, on whose grid the
+ * frames of both stay apart (encoders take 1 / rate as their time base).
+ */
+static AVRational output_frame_rate(AVRational main_rate, AVRational second_rate)
+{
+    if (!av_cmp_q(main_rate, second_rate))
+        return main_rate;
+    if (main_rate.num <= 0 || main_rate.den <= 0 || second_rate.num <= 0 || second_rate.den <= 0)
+        return (AVRational){ 0, 1 };
+    return av_cmp_q(main_rate, second_rate) > 0 ? main_rate : second_rate;
 }
 
 /* Largest timestamp distance used: sums of a few of them stay in int64_t. */
@@ -457,11 +486,9 @@ static int config_output(AVFilterLink *outlink)
 
     outlink->w = mainlink->w;
     outlink->h = mainlink->h;
-    outlink->time_base = common_time_base(mainlink->time_base, secondlink->time_base);
+    outlink->time_base = output_time_base(ctx);
     outlink->sample_aspect_ratio = mainlink->sample_aspect_ratio;
-    /* with different rates the output changes rate after the transition */
-    ff_filter_link(outlink)->frame_rate = av_cmp_q(main_rate, second_rate) ?
-                                          (AVRational){ 0, 1 } : main_rate;
+    ff_filter_link(outlink)->frame_rate = output_frame_rate(main_rate, second_rate);
 
     s->nb_planes = av_pix_fmt_count_planes(outlink->format);
     s->bytes_per_sample = desc->comp[0].depth > 8 ? 2 : 1;
@@ -1053,6 +1080,9 @@ static int activate_main_ended(AVFilterContext *ctx)
     /* a main input shorter than the offset starts the transition at its end */
     if (s->start_pts == AV_NOPTS_VALUE || s->start_pts > s->main_eof_pts)
         s->start_pts = s->main_eof_pts;
+    /* a main input that lasted to the transition's end did not end early */
+    if (s->main_eof_pts - s->start_pts >= s->duration_pts)
+        return enter_after(ctx);
     s->phase = PHASE_TRANSITION;
 
     if (s->second_cur && s->start_pts + second_time(s, s->second_cur->pts) > s->last_out_pts) {

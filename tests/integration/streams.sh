@@ -68,10 +68,11 @@ ffl "$WORK/noreinit.log" -f lavfi -i "testsrc2=s=160x90:r=25:d=8" -reinit_filter
 check_eq "-reinit_filter 0 and scale: 25 main, 25 blended, 125 second frames, no warning" \
     "$?:$(grep -c '^0,' "$WORK/noreinit.crc"):$(grep -c polaroverture "$WORK/noreinit.log")" "0:175:0"
 
-# --- timestamps beyond what the output time base can hold (1/1000000000)
+# --- timestamps beyond what the output time base can hold (1/1000000000,
+# the inputs' own)
 for opt in offset duration; do
     ffl "$WORK/huge.log" -filter_complex \
-        "$MAIN:d=2,settb=1/1000000000[a];$SECOND:d=2[b];[a][b]polaroverture=$opt=10000000000" -f null -
+        "$MAIN:d=2,settb=1/1000000000[a];$SECOND:d=2,settb=1/1000000000[b];[a][b]polaroverture=$opt=10000000000" -f null -
     rc=$?
     check "$opt=10000000000 s at 1/1000000000: a clean failure" failed_cleanly $rc
     check "$opt=10000000000 s at 1/1000000000: the error names the limit" has "$WORK/huge.log" \

@@ -84,10 +84,14 @@ check_eq "both end mid-transition: the p = 1 frame is second's last" \
 G="$MAIN:d=2[a];smptehdbars=s=$S:r=50:d=2,settb=1/1000[b];[a][b]"
 run "${G}polaroverture=offset=0.48:duration=0.4"
 check_eq "25 + 50 fps: 12 main, 10 blended, 80 second frames" "$(frames)" 102
-check_eq "25 + 50 fps: main's timestamps every 40 ms, then second's every 20 ms" \
-    "$(pts_list)" "$(seq_list 0 40 840)$(seq_list 880 20 2460)"
-check_eq "25 + 50 fps: time base 1/1000" \
-    "$(ff -filter_complex "${G}polaroverture=offset=0.48:duration=0.4" -f framecrc - | sed -n 's/^#tb 0: //p')" "1/1000"
+# the output has the faster rate, 50 fps, whose inverse ffmpeg encodes in
+check_eq "25 + 50 fps: main's timestamps every 40 ms, then second's every 20 ms (in 1/50)" \
+    "$(pts_list)" "$(seq_list 0 2 42)$(seq_list 44 1 123)"
+check_eq "25 + 50 fps: encoded in 1/50, the faster input's rate" \
+    "$(ff -filter_complex "${G}polaroverture=offset=0.48:duration=0.4" -f framecrc - | sed -n 's/^#tb 0: //p')" "1/50"
+check "25 + 50 fps: the filter's own time base is 1/1000, exact for both" sh -c \
+    '"$0" -nostdin -hide_banner -loglevel verbose -filter_complex "$1polaroverture=offset=0.48:duration=0.4" -f null - 2>&1 |
+     grep -q "polaroverture.* time base 1/1000,"' "$FFMPEG" "$G"
 if ff -filter_complex "${G}xfade=offset=0.48:duration=0.4" -f null - 2>/dev/null; then
     notok "xfade refuses the same inputs"
 else
