@@ -5,7 +5,7 @@
 
 FFMPEG_VERSION ?= 9.0.2
 FFMPEG_API     ?= 8
-PROFILE        ?= minimal
+PROFILE        ?= full
 PREFIX         ?= /usr/local
 BUILDDIR       ?= build
 
@@ -28,13 +28,24 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
-    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,negate,select,aformat,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
     --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe,pgm \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
     --enable-demuxer=mov,image2,rawvideo,gif,apng,wav,concat \
     --enable-parser=png,mpeg4video,h264,aac,mjpeg,gif \
     --enable-protocol=file,pipe --enable-indev=lavfi
+
+# The default: every native component (codecs, formats, filters, protocols,
+# network included) and the external libraries that real pipelines meet.
+# libx264 and libx265 make it a GPL build. --disable-autodetect keeps it the
+# same on every machine: only what is listed (and installed by
+# tools/install-deps) is linked.
+FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
+    --enable-zlib --enable-libzmq --enable-libx264 --enable-libx265 --enable-libvpx \
+    --enable-libdav1d --enable-libmp3lame --enable-libopus --enable-libvorbis \
+    --enable-libwebp --enable-libfreetype --enable-libfontconfig --enable-libharfbuzz \
+    --enable-libfribidi
 
 # the libraries alone, for the fuzzer: nothing else is linked into it
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
@@ -48,7 +59,7 @@ ifneq ($(PROFILE),fuzz)
 FFMPEG_TARGETS += tools/zmqsend
 endif
 ifeq ($(PROFILE),full)
-FFMPEG_FLAGS := --disable-doc --enable-libzmq
+FFMPEG_FLAGS := $(FULL_FLAGS)
 else ifeq ($(PROFILE),fuzz)
 FFMPEG_FLAGS := $(FUZZ_FLAGS)
 else
@@ -104,7 +115,10 @@ $(TREE)/%: % | $(STAMP)/patched
 $(STAMP)/flags: FORCE | $(STAMP)/patched
 	@echo '$(FFMPEG_FLAGS)' | cmp -s - $@ || echo '$(FFMPEG_FLAGS)' > $@
 
+# Other flags: objects of the old configuration go first (FFmpeg's
+# dependencies do not make assembly objects follow a new config.asm).
 $(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
+	[ ! -f $(TREE)/ffbuild/config.mak ] || $(MAKE) -C $(TREE) clean
 	cd $(TREE) && ./configure $(FFMPEG_FLAGS)
 	touch $@
 
@@ -130,7 +144,7 @@ check-versions:
 	    tarball=$$(tools/fetch-ffmpeg $$v) || exit 1; \
 	    api=$${v%%.*}; [ $$api -ge 8 ] && api=8; \
 	    $(MAKE) --no-print-directory ffmpeg BUILDDIR=build/$$v FFMPEG_VERSION=$$v \
-	        FFMPEG_API=$$api FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= || exit 1; \
+	        FFMPEG_API=$$api FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= PROFILE=minimal || exit 1; \
 	done
 	@tests/run-tests "$(addprefix build/,$(CHECK_VERSIONS))" unit fate integration
 
@@ -188,7 +202,7 @@ ASAN_BUILDDIR := build/asan
 ASAN_FLAGS := --toolchain=gcc-asan --extra-cflags=-fsanitize=undefined \
     --extra-cflags=-fno-sanitize-recover=all --extra-ldflags=-fsanitize=undefined
 check-asan:
-	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ASAN_BUILDDIR) \
+	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ASAN_BUILDDIR) PROFILE=minimal \
 	    EXTRA_FFMPEG_FLAGS="$(EXTRA_FFMPEG_FLAGS) $(ASAN_FLAGS)"
 	@tests/run-tests $(ASAN_BUILDDIR) unit fate integration
 
