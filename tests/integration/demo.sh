@@ -21,3 +21,18 @@ timeout 300 "$TOP/tools/demo" "$BUILD" mine.png clip.mp4 > demo2.log 2>&1
 check_eq "make demo A=still B=clip: exit status 0" $? 0
 check_eq "make demo A=... B=...: the video has A's size" \
     "$("$FFPROBE" -v error -show_entries stream=width,height -of csv=p=0 demo/polaroverture.mp4)" "400,300"
+
+# a rotated phone clip (a display matrix of 90 degrees on a 320x240 clip)
+# with a space in its name, and an image of another aspect: portrait output,
+# the image letterboxed
+ff -display_rotation 90 -i clip.mp4 -c copy "my phone clip.mp4"
+ff -filter_complex "testsrc2=s=640x200:d=0.04" -frames:v 1 "wide image.png"
+rm -rf demo
+timeout 300 "$TOP/tools/demo" "$BUILD" "my phone clip.mp4" "wide image.png" > demo3.log 2>&1
+check_eq "make demo A='my phone clip.mp4' (rotated) B='wide image.png': exit status 0" $? 0
+check_eq "make demo: a rotated clip stays portrait" \
+    "$("$FFPROBE" -v error -show_entries stream=width,height -of csv=p=0 demo/polaroverture.mp4)" "240,320"
+# the last frame is the wide image, letterboxed: black rows above and below
+ff -sseof -0.04 -i demo/polaroverture.mp4 -frames:v 1 -f rawvideo -pix_fmt gray last.gray
+top=$(head -c $((240 * 20)) last.gray | od -An -v -tu1 | awk '{ for (i = 1; i <= NF; i++) s += $i } END { print int(s / (240 * 20)) }')
+check "make demo: the wide image is letterboxed, not stretched (mean of the top rows $top)" test "$top" -le 20

@@ -44,3 +44,28 @@ out=$($show c1.mp4 -o x.mp4 2>&1)
 check "one input: an error" sh -c 'echo "$0" | grep -q "give at least two inputs"' "$out"
 out=$($show --duration 0 c1.mp4 c2.mp4 -o x.mp4 2>&1)
 check "duration 0: an error naming it" sh -c 'echo "$0" | grep -q -- "--duration must be a number > 0"' "$out"
+
+# a rotated phone clip first (a display matrix on a 320x240 clip), paths with
+# spaces, a transparent PNG on a chosen background, stills mixed with clips
+ff -display_rotation 90 -i c1.mp4 -c copy "phone clip.mp4"
+ff -filter_complex "color=c=red@0.0:s=240x320:d=0.04,format=rgba,drawbox=x=80:y=120:w=80:h=80:c=blue@1:t=fill" \
+    -frames:v 1 "see through.png"
+$show --hold 1 --duration 0.5 --background white "phone clip.mp4" "see through.png" c2.mp4 -o "mixed show.mp4" 2>mixed.log
+check_eq "a rotated clip first: exit status 0, the output is portrait" \
+    "$?:$(length "mixed show.mp4" stream=width,height)" "0:240,320"
+got=$(length "mixed show.mp4" format=duration)
+check "rotated clip (2 s), still (hold 1), clip (2 s), duration 0.5: 2 + 2 + 2 - 1 = 5 s (got $got)" near "$got" 5
+got=$("$FFPROBE" -v error -select_streams a -show_entries stream=duration -of csv=p=0 "mixed show.mp4")
+check "stills with clips: the clips' audio is kept, the still silent, 5 s in all (got $got)" near "${got:-0}" 5
+# at 2.6 s the still shows alone: its transparent corner is the background
+ff -ss 2.6 -i "mixed show.mp4" -frames:v 1 -f rawvideo -pix_fmt gray still.gray
+corner=$(head -c 20 still.gray | od -An -v -tu1 | awk '{ for (i = 1; i <= NF; i++) s += $i } END { print int(s / 20) }')
+check "a transparent PNG shows the --background colour (white corner, got $corner)" test "$corner" -ge 230
+if "$FFMPEG" -hide_banner -encoders 2>/dev/null | grep -q libwebp; then
+    ff -i s2.png -c:v libwebp still.webp
+    $show --hold 1 --duration 0.5 still.webp s1.png -o webp.mp4 2>/dev/null
+    got=$(length webp.mp4 format=duration)
+    check "a WebP still: 1 + 1 + 0.5 = 2.5 s (got $got)" near "$got" 2.5
+else
+    ok "a WebP still # SKIP: no libwebp in this build"
+fi
