@@ -84,6 +84,10 @@ ff -loop 1 -framerate 25 -t 6 -i still.png -i a30.mp4 \
     -filter_complex "[0:v]format=yuv420p[a];[a][1:v]polaroverture=curve=circle:offset=4:duration=2" out-still.mp4
 check_eq "a still and a 30 fps clip: libx264 output, 100 + 50 + 150 frames at 30 fps" \
     "$?:$(count_of out-still.mp4):$(rate_of r_frame_rate out-still.mp4)" "0:300:30/1"
+ff -loop 1 -framerate 25 -t 6 -i still.png -i a30.mp4 -c:v mpeg4 \
+    -filter_complex "[0:v]format=yuv420p[a];[a][1:v]polaroverture=curve=circle:offset=4:duration=2" out-still-mpeg4.mp4
+check_eq "a still and a 30 fps clip: mpeg4 output, 300 frames at 30 fps" \
+    "$?:$(count_of out-still-mpeg4.mp4):$(rate_of r_frame_rate out-still-mpeg4.mp4)" "0:300:30/1"
 
 # the README's audio recipe: total audio length equals total video length
 audio=$(readme_lines | grep acrossfade)

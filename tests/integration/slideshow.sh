@@ -48,7 +48,7 @@ check "duration 0: an error naming it" sh -c 'echo "$0" | grep -q -- "--duration
 # a rotated phone clip first (a display matrix on a 320x240 clip), paths with
 # spaces, a transparent PNG on a chosen background, stills mixed with clips
 ff -display_rotation 90 -i c1.mp4 -c copy "phone clip.mp4"
-ff -filter_complex "color=c=red@0.0:s=240x320:d=0.04,format=rgba,drawbox=x=80:y=120:w=80:h=80:c=blue@1:t=fill" \
+ff -filter_complex "color=c=red@0.0:s=240x320:d=0.04,format=rgba,drawbox=x=80:y=120:w=80:h=80:c=blue@1:t=fill:replace=1" \
     -frames:v 1 "see through.png"
 $show --hold 1 --duration 0.5 --background white "phone clip.mp4" "see through.png" c2.mp4 -o "mixed show.mp4" 2>mixed.log
 check_eq "a rotated clip first: exit status 0, the output is portrait" \
@@ -61,6 +61,8 @@ check "stills with clips: the clips' audio is kept, the still silent, 5 s in all
 ff -ss 2.6 -i "mixed show.mp4" -frames:v 1 -f rawvideo -pix_fmt gray still.gray
 corner=$(head -c 20 still.gray | od -An -v -tu1 | awk '{ for (i = 1; i <= NF; i++) s += $i } END { print int(s / 20) }')
 check "a transparent PNG shows the --background colour (white corner, got $corner)" test "$corner" -ge 230
+box=$(dd if=still.gray bs=1 skip=$((160 * 240 + 120)) count=1 2>/dev/null | od -An -tu1 | tr -d ' ')
+check "and its opaque part is drawn over it (blue box, luma $box)" test "$box" -le 60
 if "$FFMPEG" -hide_banner -encoders 2>/dev/null | grep -q libwebp; then
     ff -i s2.png -c:v libwebp still.webp
     $show --hold 1 --duration 0.5 still.webp s1.png -o webp.mp4 2>/dev/null
