@@ -70,11 +70,11 @@ endif
 FFMPEG_FLAGS += $(EXTRA_FFMPEG_FLAGS)
 ifneq ($(CCACHE),)
 FFMPEG_FLAGS += --cc="$(CCACHE) $(FFMPEG_CC)"
-else
-FFMPEG_FLAGS += --cc=$(FFMPEG_CC)
 # cache hits across clones: the tree is built in place with relative paths
 export CCACHE_NOHASHDIR := 1
 export CCACHE_BASEDIR := $(CURDIR)
+else
+FFMPEG_FLAGS += --cc=$(FFMPEG_CC)
 endif
 
 .PHONY: all ffmpeg check check-unit check-fate check-integration check-versions \
@@ -118,7 +118,7 @@ $(STAMP)/flags: FORCE | $(STAMP)/patched
 # Other flags: objects of the old configuration go first (FFmpeg's
 # dependencies do not make assembly objects follow a new config.asm).
 $(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
-	[ ! -f $(TREE)/ffbuild/config.mak ] || $(MAKE) -C $(TREE) clean
+	find $(TREE) \( -name '*.o' -o -name '*.a' -o -name '*.d' -o -name '*.so*' \) -type f -delete
 	cd $(TREE) && ./configure $(FFMPEG_FLAGS)
 	touch $@
 

@@ -42,6 +42,7 @@ static const char *const curves[]   = { "cos", "sin2", "cos2", "cossin", "cosec3
 static const char *const timings[]  = { "linear", "area", "bogus" };
 static const char *const easings[]  = { "linear", "in", "out", "inout" };
 static const char *const angles[]   = { "full", "half" };
+static const char *const aligns[]   = { "start", "pts" };
 static const char *const kinds[]    = { "polar", "fade" };
 static const char *const centres[]  = { "(W-1)/2", "0", "W", "-W", "H*3", "0/0", "1/0", "W/3" };
 static const AVRational tbs[]       = { { 1, 25 }, { 1, 1000 }, { 1, 90000 }, { 1001, 30000 } };
@@ -92,6 +93,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int frames[2] = { byte(&in) % 14, byte(&in) % 14 };
     AVRational tb[2] = { tbs[byte(&in) % 4], tbs[byte(&in) % 4] };
     int step[2] = { 1 + byte(&in) % 3, 1 + byte(&in) % 3 };
+    int64_t jump[2] = { 0, 0 };     /* timestamp discontinuities so far */
     char expr[128], opts[512], args[128];
     AVFrame *frame = NULL;
     int ret;
@@ -104,13 +106,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     expression(&in, expr, sizeof(expr));
     snprintf(opts, sizeof(opts),
              "curve=%s:x0=%s:y0=%s:duration=%d:offset=%d:reach=%g:timing=%s:softness=%g:"
-             "easing=%s:invert=%d:angle=%s:spin=%g:transition=%s",
+             "easing=%s:invert=%d:angle=%s:spin=%g:transition=%s:align=%s",
              byte(&in) & 1 ? expr : curves[byte(&in) % FF_ARRAY_ELEMS(curves)],
              centres[byte(&in) % 8], centres[byte(&in) % 8],
              (int)(byte(&in) % 5) * 40000, (int)(byte(&in) % 4) * 40000 - (byte(&in) % 7 == 0) * 1040000,
              (1 + byte(&in) % 40) / 10.0, timings[byte(&in) % 3], (byte(&in) % 12) / 10.0,
              easings[byte(&in) % 4], byte(&in) & 1, angles[byte(&in) & 1],
-             byte(&in) % 4 ? 0 : ((int)byte(&in) - 128) / 16.0, kinds[byte(&in) % 4 == 0]);
+             byte(&in) % 4 ? 0 : ((int)byte(&in) - 128) / 16.0, kinds[byte(&in) % 4 == 0],
+             aligns[byte(&in) & 1]);
 
     for (int i = 0; i < 2; i++) {
         snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=%d/%d:pixel_aspect=1/1",
@@ -139,10 +142,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
             if (n > frames[i])
                 continue;
-            frame->format = fmt;
+            /* now and then a frame of another format, as buffersrc passes
+             * them on (ffmpeg -reinit_filter 0), and timestamps that jump */
+            frame->format = byte(&in) % 32 ? fmt : AV_PIX_FMT_YUV444P16;
             frame->width = w;
             frame->height = h;
-            frame->pts = (int64_t)n * step[i] * (tb[i].den / tb[i].num / 25 + 1);
+            if (byte(&in) % 16 == 0)
+                jump[i] += ((int)byte(&in) - 128) * step[i] * 4;
+            frame->pts = (int64_t)n * step[i] * (tb[i].den / tb[i].num / 25 + 1) + jump[i];
             if (av_frame_get_buffer(frame, 0) < 0)
                 goto end;
             fill(frame, &in);
