@@ -2,6 +2,14 @@
 # crossfaded, a mix at mid-transition, sizes fitted, errors.
 . "$TOP/tests/integration/lib.sh"
 
+# a tool of its own, the same on every FFmpeg version: its many ffmpeg runs
+# go on the default build only, which keeps the other versions' and the
+# sanitizer build's runs lean
+if [ "$BUILD" != "$TOP/build" ]; then
+    ok "the slideshow tool # SKIP: tested on the default build"
+    exit 0
+fi
+
 cd "$WORK" || exit 1
 show="$TOP/tools/polaroverture-slideshow --ffmpeg $FFMPEG"
 length() { "$FFPROBE" -v error -show_entries "$2" -of csv=p=0 "$1" | head -n 1; }
@@ -36,7 +44,7 @@ check "mid-transition is a mix of both clips (|A-B| $ab, |A-mid| $am, |B-mid| $b
 
 # --dry-run prints the command and writes nothing
 cmd=$($show --dry-run c1.mp4 s2.png -o dry.mp4)
-check "--dry-run prints the ffmpeg command" sh -c 'echo "$0" | grep -q "polaroverture=curve=cos:softness=0:offset=1.000000:duration=1"' "$cmd"
+check "--dry-run prints the ffmpeg command" sh -c 'echo "$0" | grep -q "polaroverture=curve=cos:softness=0:offset=1.000000:duration=1.000000"' "$cmd"
 check "--dry-run writes nothing" test ! -e dry.mp4
 
 # errors
@@ -71,3 +79,83 @@ if "$FFMPEG" -hide_banner -encoders 2>/dev/null | grep -q libwebp; then
 else
     ok "a WebP still # SKIP: no libwebp in this build"
 fi
+
+# --- rendered in pieces (the default) against one graph (--one-graph):
+# stills, a rotated clip, clips with and without audio
+ff -filter_complex "smptehdbars=s=320x240:r=30:d=2" -c:v mpeg4 -q:v 2 silent.mp4
+set -- --hold 1 --duration 0.5 --codec ffv1 s1.png "phone clip.mp4" s2.png silent.mp4 c2.mp4 s3.png
+md5s() { "$FFMPEG" -nostdin -v error -i "$1" -map 0:v -f framemd5 - | grep -v '^#' | awk -F', *' '{ print $2, $6 }'; }
+$show "$@" --one-graph -o one.mkv 2>/dev/null
+$show "$@" --jobs 2 -o pieces2.mkv 2>pieces.log
+$show "$@" --jobs 1 -o pieces1.mkv 2>/dev/null
+md5s one.mkv > one.md5
+md5s pieces2.mkv > pieces2.md5
+md5s pieces1.mkv > pieces1.md5
+# 38 + 50 + 51 + 50 + 50 + 38 frames, 5 transitions of 13
+check_eq "pieces: 277 - 65 = 212 frames" "$(wc -l < pieces2.md5 | tr -d ' ')" 212
+check_eq "pieces, lossless: frame for frame (timestamps and md5) the one-graph rendering" \
+    "$(cat pieces2.md5)" "$(cat one.md5)"
+check_eq "pieces: --jobs 1 and --jobs 2 give the same frames" "$(cat pieces1.md5)" "$(cat pieces2.md5)"
+check "pieces: one line of progress, every piece counted" grep -q "11/11 pieces" pieces.log
+end_of() {   # STREAM FILE: where its last packet ends
+    "$FFPROBE" -v error -select_streams "$1" -show_entries packet=pts_time,duration_time -of csv=p=0 "$2" |
+        awk -F, '$1 + $2 > e { e = $1 + $2 } END { print e }'
+}
+check "pieces: the audio (one pass) as long as the video, 8.48 s ($(end_of a pieces2.mkv), $(end_of v pieces2.mkv))" \
+    awk -v a="$(end_of a pieces2.mkv)" -v v="$(end_of v pieces2.mkv)" 'BEGIN { exit !(a - v < 0.03 && v - a < 0.03 && v > 8.47 && v < 8.49) }'
+if "$FFMPEG" -hide_banner -encoders 2>/dev/null | grep -q libx264; then
+    set -- --hold 1 --duration 0.5 s1.png c1.mp4 s2.png c2.mp4
+    $show "$@" --one-graph -o one.mp4 2>/dev/null
+    $show "$@" -o pieces.mp4 2>/dev/null
+    frame_times() { "$FFPROBE" -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 "$1" | tr -d ,; }
+    check_eq "pieces, libx264: the same frame count and timestamps as one graph" \
+        "$(frame_times pieces.mp4 | tr '\n' ' ')" "$(frame_times one.mp4 | tr '\n' ' ')"
+fi
+
+# --- a long show in bounded memory: 200 stills take no more than 20 do
+# (400 ffmpeg runs)
+if [ -n "${POLAROVERTURE_SANITIZED:-}" ]; then
+    ok "200 stills in bounded memory # SKIP: under the sanitizers"
+else
+mkdir -p many
+for i in $(seq 1 200); do cp s1.png "many/$i.png"; done
+peak() {   # N: peak RSS in KB of a show of N stills, --jobs 1
+    /usr/bin/time -f '%M' -o peak.txt $show --jobs 1 --hold 0.2 --duration 0.12 --codec ffv1 \
+        $(seq 1 "$1" | sed 's|.*|many/&.png|') -o "many$1.mkv" 2>/dev/null
+    tail -n 1 peak.txt
+}
+p20=$(peak 20) p200=$(peak 200)
+check "200 stills in the memory of 20 (peak $p200 KB, $p20 KB)" test "$p200" -le $((p20 + 8192))
+# hold 5 frames, transitions 3: 200 * 5 + 199 * 3 frames, each once, in order
+check_eq "200 stills: 200 * 0.2 + 199 * 0.12 s, every frame once" \
+    "$("$FFPROBE" -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 many200.mkv)" 1597
+check "200 stills: timestamps strictly increase" sh -c \
+    '"$0" -v error -select_streams v -show_entries frame=pts -of csv=p=0 "$1" | awk "NR > 1 && \$1 <= l { b = 1 } { l = \$1 } END { exit b }"' \
+    "$FFPROBE" many200.mkv
+fi
+
+# --- errors: named before rendering, pieces stopped, temporary files removed
+mkdir -p tmp
+printf 'not a picture' > broken.png
+out=$($show --tmpdir "$WORK/tmp" s1.png broken.png s2.png -o broken.mp4 2>&1)
+rc=$?
+check_eq "an undecodable input: named before anything is rendered, exit status 1" \
+    "$rc:$out" "1:polaroverture-slideshow: 'broken.png' cannot be decoded (no video stream, or a damaged or unknown format)"
+out=$($show --tmpdir "$WORK/tmp" --codec no_such_codec s1.png s2.png s3.png -o nocodec.mp4 2>&1)
+rc=$?
+check "a failing piece stops the show, naming its inputs (exit status $rc)" sh -c \
+    '[ "$1" -ne 0 ] && echo "$0" | grep -q "piece [0-9]* of 5 failed, with input(s)"' "$out" "$rc"
+check_eq "no temporary files are left behind" "$(ls -A tmp)" ""
+check "--dry-run prints every command: 5 pieces and the join" test "$($show --dry-run s1.png s2.png s3.png -o x.mp4 | wc -l)" -eq 6
+# stopped halfway (SIGTERM; Ctrl-C is SIGINT, trapped the same way): the
+# pieces being rendered are stopped and the temporary directory removed
+$show --tmpdir "$WORK/tmp" --jobs 1 --hold 2 --duration 1 --codec ffv1 s1.png s2.png s3.png s1.png s2.png -o stopped.mkv 2>/dev/null &
+pid=$!
+for i in $(seq 1 100); do [ -z "$(ls -A tmp)" ] || break; sleep 0.1; done
+during=$(ls -A tmp)
+kill -TERM $pid
+wait $pid
+rc=$?
+sleep 0.5
+check "while it ran, its pieces were in one directory under --tmpdir" test -n "$during"
+check_eq "stopped by SIGTERM: exit status 143, no temporary files left" "$rc:$(ls -A tmp)" "143:"
