@@ -126,7 +126,6 @@ typedef struct PolarOvertureContext {
 
     /* per input: timestamps as taken (output time base, moved on after a
      * backward jump) and the shift that moves them on */
-    int64_t first_in_pts[2];
     int64_t last_in_pts[2];
     int64_t last_in_duration[2];
     int64_t in_shift[2];
@@ -267,7 +266,7 @@ static av_cold int init(AVFilterContext *ctx)
     s->second_first_pts = AV_NOPTS_VALUE;
     s->last_out_pts = AV_NOPTS_VALUE;
     for (int i = 0; i < 2; i++)
-        s->first_in_pts[i] = s->last_in_pts[i] = AV_NOPTS_VALUE;
+        s->last_in_pts[i] = AV_NOPTS_VALUE;
 
     return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
 }
@@ -672,11 +671,6 @@ static int64_t to_out(AVFilterContext *ctx, int in, int64_t ts)
     return av_rescale_q(ts, ctx->inputs[in]->time_base, ctx->outputs[0]->time_base);
 }
 
-static int64_t to_in(AVFilterContext *ctx, int in, int64_t ts)
-{
-    return av_rescale_q(ts, ctx->outputs[0]->time_base, ctx->inputs[in]->time_base);
-}
-
 static double seconds(AVFilterContext *ctx, int64_t ts)
 {
     return ts * av_q2d(ctx->outputs[0]->time_base);
@@ -710,8 +704,7 @@ static void follow_on(AVFilterContext *ctx, int in, AVFrame *f)
     int64_t last = s->last_in_pts[in], step, gap;
 
     f->pts += s->in_shift[in];
-    if (s->first_in_pts[in] == AV_NOPTS_VALUE) {
-        s->first_in_pts[in] = f->pts;
+    if (last == AV_NOPTS_VALUE) {
         /* ffmpeg starts inputs at 0; a filter graph that ffmpeg rebuilt
          * mid-stream starts later, and this instance knows nothing of the
          * timeline its predecessor ran */
@@ -721,8 +714,7 @@ static void follow_on(AVFilterContext *ctx, int in, AVFrame *f)
                    "format, the transition's timeline starts over here: keep the "
                    "inputs constant with -reinit_filter 0 and scale,format filters "
                    "before this one\n", name, seconds(ctx, f->pts));
-    }
-    if (last != AV_NOPTS_VALUE) {
+    } else {
         step = frame_step(ctx, in);
         gap  = f->pts - last;
         if (gap <= 0) {
@@ -753,6 +745,7 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
 {
     AVFilterLink *outlink = ctx->outputs[0];
     const char *name = in ? "second" : "main";
+    int64_t in_pts;
 
     if (f->pts == AV_NOPTS_VALUE) {
         av_log(ctx, AV_LOG_ERROR, "The %s input has a frame without timestamp\n", name);
@@ -772,13 +765,13 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
                av_get_pix_fmt_name(outlink->format));
         return AVERROR(EINVAL);
     }
+    in_pts = f->pts;
     f->pts = to_out(ctx, in, f->pts);
     f->duration = to_out(ctx, in, f->duration);
     if (f->pts < -MAX_TICKS || f->pts > MAX_TICKS) {
         av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp (%"PRId64" in %d/%d) "
-               "too large for the output time base\n", name,
-               to_in(ctx, in, f->pts), ctx->inputs[in]->time_base.num,
-               ctx->inputs[in]->time_base.den);
+               "too large for the output time base\n", name, in_pts,
+               ctx->inputs[in]->time_base.num, ctx->inputs[in]->time_base.den);
         return AVERROR(EINVAL);
     }
     follow_on(ctx, in, f);
@@ -1045,13 +1038,11 @@ static int enter_after(AVFilterContext *ctx)
 static int64_t hold_step(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
-    AVFilterLink *outlink = ctx->outputs[0];
     AVRational rate = ff_filter_link(ctx->inputs[0])->frame_rate;
 
-    if (s->main_last->duration > 0)
-        return s->main_last->duration;
-    if (rate.num > 0 && rate.den > 0)
-        return FFMAX(1, av_rescale_q(1, av_inv_q(rate), outlink->time_base));
+    /* main's own step, from its last frame or its rate, if it has one */
+    if (s->main_last->duration > 0 || (rate.num > 0 && rate.den > 0))
+        return frame_step(ctx, 0);
     return FFMAX(1, s->duration_pts / 25);
 }
 
