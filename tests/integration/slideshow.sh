@@ -119,13 +119,26 @@ if [ -n "${POLAROVERTURE_SANITIZED:-}" ]; then
 else
 mkdir -p many
 for i in $(seq 1 200); do cp s1.png "many/$i.png"; done
-peak() {   # N: peak RSS in KB of a show of N stills, --jobs 1
-    /usr/bin/time -f '%M' -o peak.txt $show --jobs 1 --hold 0.2 --duration 0.12 --codec ffv1 \
+# peak N: a show of N stills, --jobs 1; its peak RSS in KB in rss-N and the
+# most its temporary directory held (sampled every 0.1 s) in tmp-N
+peak() {
+    mkdir -p "tmp$1"
+    ( m=0; while sleep 0.1; do
+          d=$(du -sk "tmp$1" 2>/dev/null | cut -f1)
+          [ "${d:-0}" -le $m ] || { m=$d; echo $m > "tmp-$1"; }
+      done ) &
+    sampler=$!
+    /usr/bin/time -f '%M' -o "rss-$1" $show --tmpdir "tmp$1" --jobs 1 --hold 0.2 --duration 0.12 --codec ffv1 \
         $(seq 1 "$1" | sed 's|.*|many/&.png|') -o "many$1.mkv" 2>/dev/null
-    tail -n 1 peak.txt
+    kill $sampler
 }
-p20=$(peak 20) p200=$(peak 200)
+peak 20
+peak 200
+p20=$(tail -n 1 rss-20) p200=$(tail -n 1 rss-200)
 check "200 stills in the memory of 20 (peak $p200 KB, $p20 KB)" test "$p200" -le $((p20 + 8192))
+# 400 pieces of ~80 KB each: kept until the end they would be 30 MB
+t20=$(cat tmp-20) t200=$(cat tmp-200)
+check "200 stills in the temporary space of 20 (at most $t200 KB, $t20 KB)" test "$t200" -le $((t20 * 2 + 512))
 # hold 5 frames, transitions 3: 200 * 5 + 199 * 3 frames, each once, in order
 check_eq "200 stills: 200 * 0.2 + 199 * 0.12 s, every frame once" \
     "$("$FFPROBE" -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 many200.mkv)" 1597
@@ -146,6 +159,8 @@ rc=$?
 check "a failing piece stops the show, naming its inputs (exit status $rc)" sh -c \
     '[ "$1" -ne 0 ] && echo "$0" | grep -q "piece [0-9]* of 5 failed, with input(s)"' "$out" "$rc"
 check_eq "no temporary files are left behind" "$(ls -A tmp)" ""
+sleep 0.5
+check_eq "and no ffmpeg of its own still runs" "$(pgrep -f "$WORK/tmp/" || true)" ""
 check "--dry-run prints every command: 5 pieces and the join" test "$($show --dry-run s1.png s2.png s3.png -o x.mp4 | wc -l)" -eq 6
 # stopped halfway (SIGTERM; Ctrl-C is SIGINT, trapped the same way): the
 # pieces being rendered are stopped and the temporary directory removed
