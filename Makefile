@@ -22,7 +22,7 @@ NPROC   := $(shell nproc 2>/dev/null || echo 2)
 TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          libavfilter/x86/*.h libavfilter/x86/*.asm \
                          libavfilter/x86/Makefile) \
-              tests/fate/polaroverture.mak \
+              tests/fate/polaroverture.mak tests/checkasm/vf_polaroverture.c \
               $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-*) \
               doc/polaroverture.texi doc/polarmask.texi
 
@@ -94,7 +94,7 @@ $(STAMP)/source: FORCE
 	@mkdir -p $(STAMP)
 	@echo '$(SOURCE_ID)' | cmp -s - $@ || echo '$(SOURCE_ID)' > $@
 
-$(STAMP)/patched: $(PATCHES) $(STAMP)/source
+$(STAMP)/patched: $(PATCHES) tools/register-checkasm $(STAMP)/source
 	rm -rf $(TREE) $(TREE).tmp $(STAMP)/configured $(STAMP)/flags
 	mkdir -p $(TREE).tmp
 ifneq ($(FFMPEG_SOURCE),)
@@ -103,6 +103,7 @@ else
 	tar -C $(TREE).tmp --strip-components=1 --no-same-owner -xf $(FFMPEG_TARBALL)
 endif
 	for p in $(PATCHES); do patch -d $(TREE).tmp -p1 -s < $$p || exit 1; done
+	tools/register-checkasm $(TREE).tmp
 	mv $(TREE).tmp $(TREE)
 	touch $@
 

@@ -21,6 +21,7 @@
 #ifndef AVFILTER_POLAROVERTURE_H
 #define AVFILTER_POLAROVERTURE_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 /** B's weight in a blend: 0 shows A, PO_WEIGHT_ONE shows B. */
@@ -31,6 +32,7 @@
  * A soft edge as integer arithmetic on the codes, the same in C and SIMD:
  * B's weight is smoothstep((k - code) / d), i.e. smoothstep((q (1 + s) - T) / s)
  * with k = q (1 + s) and d = s in code units; invert gives 1 - that.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0, 4, 8 and 12.
  */
 typedef struct PORamp {
     int k;              ///< code at which the weight reaches 0
@@ -58,13 +60,13 @@ typedef struct PolarOvertureDSPContext {
      * width is in samples.
      */
     void (*blend_ramp)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                       const uint16_t *codes, const PORamp *ramp, int width);
+                       const uint16_t *codes, const PORamp *ramp, ptrdiff_t width);
     /** One weight for the whole row (0 < weight < PO_WEIGHT_ONE). */
     void (*blend_uniform)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                          unsigned weight, int width);
+                          unsigned weight, ptrdiff_t width);
     /** A hard edge: dst[x] = codes[x] < cut ? b[x] : a[x]. */
     void (*select_codes)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                         const uint16_t *codes, unsigned cut, int width);
+                         const uint16_t *codes, unsigned cut, ptrdiff_t width);
 } PolarOvertureDSPContext;
 
 void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp, int depth);

@@ -31,7 +31,7 @@
     (((a) * (PO_WEIGHT_ONE - (w)) + (b) * (w) + PO_WEIGHT_ONE / 2) >> PO_WEIGHT_BITS)
 
 static void blend_ramp_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                           const uint16_t *codes, const PORamp *ramp, int width)
+                           const uint16_t *codes, const PORamp *ramp, ptrdiff_t width)
 {
     for (int x = 0; x < width; x++) {
         unsigned w = ff_polaroverture_ramp_weight(ramp, codes[x]);
@@ -40,7 +40,7 @@ static void blend_ramp_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
 }
 
 static void blend_ramp_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                            const uint16_t *codes, const PORamp *ramp, int width)
+                            const uint16_t *codes, const PORamp *ramp, ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
@@ -52,14 +52,14 @@ static void blend_ramp_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
 }
 
 static void blend_uniform_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                              unsigned weight, int width)
+                              unsigned weight, ptrdiff_t width)
 {
     for (int x = 0; x < width; x++)
         dst[x] = PO_MIX(a[x], b[x], weight);
 }
 
 static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                               unsigned weight, int width)
+                               unsigned weight, ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
@@ -69,14 +69,14 @@ static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *
 }
 
 static void select_codes_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                             const uint16_t *codes, unsigned cut, int width)
+                             const uint16_t *codes, unsigned cut, ptrdiff_t width)
 {
     for (int x = 0; x < width; x++)
         dst[x] = codes[x] < cut ? b[x] : a[x];
 }
 
 static void select_codes_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                              const uint16_t *codes, unsigned cut, int width)
+                              const uint16_t *codes, unsigned cut, ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;

@@ -1,0 +1,314 @@
+;*****************************************************************************
+;* x86-optimized pixel kernels for the polaroverture filter
+;*
+;* This file is part of FFmpeg.
+;*
+;* FFmpeg is free software; you can redistribute it and/or
+;* modify it under the terms of the GNU Lesser General Public
+;* License as published by the Free Software Foundation; either
+;* version 2.1 of the License, or (at your option) any later version.
+;*
+;* FFmpeg is distributed in the hope that it will be useful,
+;* but WITHOUT ANY WARRANTY; without even the implied warranty of
+;* MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.  See the GNU
+;* Lesser General Public License for more details.
+;*
+;* You should have received a copy of the GNU Lesser General Public
+;* License along with FFmpeg; if not, write to the Free Software
+;* Foundation, Inc., 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA
+;*****************************************************************************
+
+; Every kernel returns exactly what its C reference in vf_polaroverture_init.h
+; returns. Whole vectors are done in SIMD and the last width % step samples
+; one by one, so no kernel reads or writes past its row.
+
+%include "libavutil/x86/x86util.asm"
+
+SECTION_RODATA 32
+
+pd_16384: times 8 dd 16384
+pd_98304: times 8 dd 98304
+pd_32767: times 8 dd 32767
+
+SECTION .text
+
+%if ARCH_X86_64
+
+; one sample of %2 bits at x of row %3 into register %1, or out of it
+%macro LOAD_SAMPLE 3
+%if %2 == 8
+    movzx         %1, byte [%3 + xq]
+%else
+    movzx         %1, word [%3 + 2 * xq]
+%endif
+%endmacro
+
+%macro STORE_SAMPLE 3
+%if %2 == 8
+    mov [%3 + xq], %1b
+%else
+    mov [%3 + 2 * xq], %1w
+%endif
+%endmacro
+
+; one sample of %1 bits at x mixed by the weight in %2: dst = a + ((b - a) *
+; w + 2^14) >> 15, which is the C reference's (a (2^15 - w) + b w + 2^14) >> 15
+%macro MIX_SAMPLE 2
+    LOAD_SAMPLE  t0d, %1, aq
+    LOAD_SAMPLE  t1d, %1, bq
+    sub          t1d, t0d
+    imul         t1d, %2
+    add          t1d, 16384
+    sar          t1d, 15
+    add          t0d, t1d
+    STORE_SAMPLE  t0, %1, dstq
+%endmacro
+
+; the end of the SIMD loop over whole vectors (up to %1) and the start of
+; the loop over the samples left, one by one
+%macro NEXT_VECTOR_THEN_TAIL 1
+    add           xq, step
+    cmp           xq, %1
+    jl .loop
+.tail:
+    cmp           xq, widthq
+    jge .end
+.tail_loop:
+%endmacro
+
+%macro NEXT_SAMPLE_THEN_RET 0
+    inc           xq
+    cmp           xq, widthq
+    jl .tail_loop
+.end:
+    RET
+%endmacro
+
+; a hard edge: dst[x] = codes[x] < cut ? b[x] : a[x]
+; %1: 8 or 16 bits per sample
+%macro SELECT_CODES 1
+cglobal polaroverture_select_codes_%1, 6, 10, 5, dst, a, b, codes, cut, width, x, t0, t1, t2
+%if %1 == 8
+    %define step mmsize
+%else
+    %define step mmsize / 2
+%endif
+    ; only mixed tiles come here, so 1 <= cut <= 65535 and "code < cut" is
+    ; "code saturated minus (cut - 1) is zero"
+    lea          t0d, [cutq - 1]
+    movd         xm0, t0d
+    SPLATW        m0, xm0
+    pxor          m1, m1
+    xor           xq, xq
+    mov          t0q, widthq
+    and          t0q, -step
+    jz .tail
+.loop:
+%if %1 == 8
+    movu          m2, [codesq + 2 * xq]
+    movu          m3, [codesq + 2 * xq + mmsize]
+    psubusw       m2, m0
+    psubusw       m3, m0
+    pcmpeqw       m2, m1
+    pcmpeqw       m3, m1
+    packsswb      m2, m3
+%if cpuflag(avx2)
+    ; packsswb works within 128-bit lanes: put the quarters back in order
+    vpermq        m2, m2, q3120
+%endif
+    movu          m3, [aq + xq]
+    movu          m4, [bq + xq]
+%else
+    movu          m2, [codesq + 2 * xq]
+    psubusw       m2, m0
+    pcmpeqw       m2, m1
+    movu          m3, [aq + 2 * xq]
+    movu          m4, [bq + 2 * xq]
+%endif
+    pand          m4, m2
+    pandn         m2, m3
+    por           m2, m4
+%if %1 == 8
+    movu [dstq + xq], m2
+%else
+    movu [dstq + 2 * xq], m2
+%endif
+    NEXT_VECTOR_THEN_TAIL t0q
+    LOAD_SAMPLE  t0d, %1, aq
+    LOAD_SAMPLE  t1d, %1, bq
+    movzx        t2d, word [codesq + 2 * xq]
+    cmp          t2d, cutd
+    cmovb        t0d, t1d
+    STORE_SAMPLE  t0, %1, dstq
+    NEXT_SAMPLE_THEN_RET
+%endmacro
+
+INIT_XMM sse2
+SELECT_CODES 8
+SELECT_CODES 16
+INIT_YMM avx2
+SELECT_CODES 8
+SELECT_CODES 16
+
+; 8-bit mix of 16 samples: m%1 = a + pmulhrsw(b - a, w) as bytes in xm%1;
+; pmulhrsw rounds as the C reference does, and w = 2^15 - 1 stands in for
+; 2^15 exactly for every |b - a| <= 255. m%2 is clobbered.
+%macro MIX16x8 4 ; dst/a, tmp, b address, weights
+    vpmovzxbw    m%2, %3
+    psubw        m%2, m%1
+    pmulhrsw     m%2, %4
+    paddw        m%1, m%2
+    vextracti128 xm%2, m%1, 1
+    packuswb     xm%1, xm%2
+%endmacro
+
+; 16-bit mix of 8 samples in 32-bit lanes (|b - a| * 2^15 + 2^14 < 2^31):
+; m%1 = a as dwords in, the mix as words in xm%1 out; m12 = 2^14; m%2 is
+; clobbered
+%macro MIX8x16 4 ; dst/a, tmp, b address, weights
+    vpmovzxwd    m%2, %3
+    psubd        m%2, m%1
+    pmulld       m%2, %4
+    paddd        m%2, m12
+    psrad        m%2, 15
+    paddd        m%1, m%2
+    vextracti128 xm%2, m%1, 1
+    packusdw     xm%1, xm%2
+%endmacro
+
+; A and B mixed by the weights in %2 (words for 8 bits, dwords for 16) over
+; one vector of %1-bit samples at x
+%macro MIX_VECTOR 2
+%if %1 == 8
+    vpmovzxbw     m0, [aq + xq]
+    MIX16x8        0, 1, [bq + xq], %2
+    movu [dstq + xq], xm0
+%else
+    vpmovzxwd     m0, [aq + 2 * xq]
+    MIX8x16        0, 1, [bq + 2 * xq], %2
+    movu [dstq + 2 * xq], xm0
+%endif
+%endmacro
+
+; one weight for the whole row, 0 < weight < 2^15
+; %1: 8 or 16 bits per sample
+%macro BLEND_UNIFORM 1
+cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, x, t0, t1, t2
+%if %1 == 8
+    %define step 16
+    mov          t0d, 32767
+    cmp          t0d, weightd
+    cmova        t0d, weightd
+    movd         xm3, t0d
+    vpbroadcastw  m3, xm3
+%else
+    %define step 8
+    movd         xm3, weightd
+    vpbroadcastd  m3, xm3
+    mova         m12, [pd_16384]
+%endif
+    xor           xq, xq
+    mov          t2q, widthq
+    and          t2q, -step
+    jz .tail
+.loop:
+    MIX_VECTOR    %1, m3
+    NEXT_VECTOR_THEN_TAIL t2q
+    MIX_SAMPLE    %1, weightd
+    NEXT_SAMPLE_THEN_RET
+%endmacro
+
+; The soft edge's weight of 8 codes (at %2) in m%1, 32-bit lanes, as
+; ff_polaroverture_ramp_weight(): u = clip(k - code, 0, d); x = (u m) >> 17;
+; x2 = (x^2 + 2^14) >> 15; w = (x2 (3 2^15 - 2 x) + 2^14) >> 15 (not
+; inverted: see BLEND_RAMP). Keeps m8 = k, m9 = d, m10 = m, m11 = 0,
+; m12 = 2^14, m14 = 3 2^15; m%3 is clobbered.
+%macro RAMP8 3
+    vpmovzxwd    m%3, %2
+    psubd        m%1, m8, m%3
+    pmaxsd       m%1, m11
+    pminsd       m%1, m9
+    pmulld       m%1, m10
+    psrld        m%1, 17
+    pmulld       m%3, m%1, m%1
+    paddd        m%3, m12
+    psrld        m%3, 15
+    pslld        m%1, 1
+    psubd        m%1, m14, m%1
+    pmulld       m%1, m%3
+    paddd        m%1, m12
+    psrld        m%1, 15
+%endmacro
+
+; a soft edge: dst[x] = A and B mixed by the ramp's weight of codes[x]
+; %1: 8 or 16 bits per sample
+%macro BLEND_RAMP 1
+cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, x, t0, t1, t2
+    vpbroadcastd  m8, [rampq]
+    vpbroadcastd  m9, [rampq + 4]
+    vpbroadcastd m10, [rampq + 8]
+    pxor         m11, m11
+    mova         m12, [pd_16384]
+    mova         m13, [pd_32767]
+    mova         m14, [pd_98304]
+    ; inverted, B's weight is 2^15 - w: the C reference's mix of A and B by
+    ; 2^15 - w is exactly its mix of B and A by w
+    cmp    dword [rampq + 12], 0
+    je .no_invert
+    xchg          aq, bq
+.no_invert:
+    xor           xq, xq
+    mov          t2q, widthq
+%if %1 == 8
+    %define step 16
+%else
+    %define step 8
+%endif
+    and          t2q, -step
+    jz .tail
+.loop:
+%if %1 == 8
+    RAMP8          2, [codesq + 2 * xq], 4
+    RAMP8          3, [codesq + 2 * xq + 16], 4
+    pminsd        m2, m13
+    pminsd        m3, m13
+    ; packssdw works within 128-bit lanes: put the quarters back in order
+    packssdw      m2, m3
+    vpermq        m2, m2, q3120
+%else
+    RAMP8          2, [codesq + 2 * xq], 4
+%endif
+    MIX_VECTOR    %1, m2
+    NEXT_VECTOR_THEN_TAIL t2q
+    ; the weight of one code, in t2
+    movzx        t0d, word [codesq + 2 * xq]
+    mov          t1d, [rampq]
+    sub          t1d, t0d
+    xor          t0d, t0d
+    test         t1d, t1d
+    cmovs        t1d, t0d
+    cmp          t1d, [rampq + 4]
+    cmova        t1d, [rampq + 4]
+    imul         t1d, [rampq + 8]
+    shr          t1d, 17
+    mov          t2d, t1d
+    imul         t2d, t2d
+    add          t2d, 16384
+    shr          t2d, 15
+    add          t1d, t1d
+    neg          t1d
+    add          t1d, 98304
+    imul         t2d, t1d
+    add          t2d, 16384
+    shr          t2d, 15
+    MIX_SAMPLE    %1, t2d
+    NEXT_SAMPLE_THEN_RET
+%endmacro
+
+INIT_YMM avx2
+BLEND_UNIFORM 8
+BLEND_UNIFORM 16
+BLEND_RAMP 8
+BLEND_RAMP 16
+
+%endif ; ARCH_X86_64

@@ -1,0 +1,137 @@
+/*
+ * This file is part of FFmpeg.
+ *
+ * FFmpeg is free software; you can redistribute it and/or modify
+ * it under the terms of the GNU General Public License as published by
+ * the Free Software Foundation; either version 2 of the License, or
+ * (at your option) any later version.
+ *
+ * FFmpeg is distributed in the hope that it will be useful,
+ * but WITHOUT ANY WARRANTY; without even the implied warranty of
+ * MERCHANTABILITY or FITNESS FOR A PARTICULAR PURPOSE.  See the
+ * GNU General Public License for more details.
+ *
+ * You should have received a copy of the GNU General Public License along
+ * with FFmpeg; if not, write to the Free Software Foundation, Inc.,
+ * 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA.
+ */
+
+#include <string.h>
+
+#include "checkasm.h"
+#include "libavfilter/vf_polaroverture_init.h"
+#include "libavutil/mem_internal.h"
+
+#define MAX_WIDTH 1024                  /* samples */
+#define MAX_SHIFT 31                    /* samples: every misalignment */
+#define SAMPLES   (MAX_WIDTH + MAX_SHIFT + 1)
+#define BUF_SIZE  (SAMPLES * 2)
+
+static void randomize_samples(uint8_t *buf, int depth)
+{
+    for (int i = 0; i < SAMPLES; i++) {
+        if (depth > 8)
+            ((uint16_t *)buf)[i] = rnd() & ((1 << depth) - 1);
+        else
+            buf[i] = rnd();
+    }
+}
+
+/* codes around a threshold, so that both sides and the edge itself occur */
+static void randomize_codes(uint16_t *codes, int around)
+{
+    for (int i = 0; i < SAMPLES; i++) {
+        int c = rnd() & 1 ? rnd() & 0xFFFF : around + (int)(rnd() % 9) - 4;
+        codes[i] = av_clip_uint16(c);
+    }
+}
+
+/* a row of random width at a random misalignment; then the whole buffers,
+ * past the row too, must match, so a kernel writing beyond it fails */
+#define CHECK_ROWS(param)                                                   \
+    for (int i = 0; i < 16; i++) {                                                \
+        int width = i ? 1 + rnd() % MAX_WIDTH : MAX_WIDTH;                        \
+        int shift = rnd() % (MAX_SHIFT + 1), off = shift * bps;                   \
+                                                                                  \
+        memset(dst_ref, 0x5A, BUF_SIZE);                                          \
+        memset(dst_new, 0x5A, BUF_SIZE);                                          \
+        call_ref(dst_ref + off, a + off, b + off, codes + shift, param, width);  \
+        call_new(dst_new + off, a + off, b + off, codes + shift, param, width);  \
+        if (memcmp(dst_ref, dst_new, BUF_SIZE))                                   \
+            fail();                                                               \
+    }
+
+static void check_polaroverture(int depth)
+{
+    LOCAL_ALIGNED_32(uint8_t,  a,       [BUF_SIZE]);
+    LOCAL_ALIGNED_32(uint8_t,  b,       [BUF_SIZE]);
+    LOCAL_ALIGNED_32(uint8_t,  dst_ref, [BUF_SIZE]);
+    LOCAL_ALIGNED_32(uint8_t,  dst_new, [BUF_SIZE]);
+    LOCAL_ALIGNED_32(uint16_t, codes,   [SAMPLES]);
+    const int bps = depth > 8 ? 2 : 1;
+    PolarOvertureDSPContext dsp;
+
+    ff_polaroverture_dsp_init(&dsp, depth);
+    randomize_samples(a, depth);
+    randomize_samples(b, depth);
+
+    if (check_func(dsp.select_codes, "polaroverture_select_codes_%d", depth)) {
+        declare_func(void, uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                     const uint16_t *codes, unsigned cut, ptrdiff_t width);
+        /* mixed tiles only: 1 <= cut <= 65535 */
+        unsigned cut = 1 + rnd() % 65535;
+
+        randomize_codes(codes, cut);
+        CHECK_ROWS(cut)
+        bench_new(dst_new, a, b, codes, cut, MAX_WIDTH);
+    }
+
+    if (check_func(dsp.blend_uniform, "polaroverture_blend_uniform_%d", depth)) {
+        declare_func(void, uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                     unsigned weight, ptrdiff_t width);
+        static const unsigned edge_weights[] = { 1, PO_WEIGHT_ONE / 2, PO_WEIGHT_ONE - 1 };
+
+        for (int w = 0; w < FF_ARRAY_ELEMS(edge_weights) + 4; w++) {
+            unsigned weight = w < FF_ARRAY_ELEMS(edge_weights) ? edge_weights[w]
+                                                               : 1 + rnd() % (PO_WEIGHT_ONE - 1);
+            for (int i = 0; i < 4; i++) {
+                int width = i ? 1 + rnd() % MAX_WIDTH : MAX_WIDTH;
+                int off = (rnd() % (MAX_SHIFT + 1)) * bps;
+
+                memset(dst_ref, 0x5A, BUF_SIZE);
+                memset(dst_new, 0x5A, BUF_SIZE);
+                call_ref(dst_ref + off, a + off, b + off, weight, width);
+                call_new(dst_new + off, a + off, b + off, weight, width);
+                if (memcmp(dst_ref, dst_new, BUF_SIZE))
+                    fail();
+            }
+        }
+        bench_new(dst_new, a, b, PO_WEIGHT_ONE / 3, MAX_WIDTH);
+    }
+
+    if (check_func(dsp.blend_ramp, "polaroverture_blend_ramp_%d", depth)) {
+        declare_func(void, uint8_t *dst, const uint8_t *a, const uint8_t *b,
+                     const uint16_t *codes, const PORamp *ramp, ptrdiff_t width);
+        PORamp ramp;
+
+        for (int r = 0; r < 8; r++) {
+            /* narrow and wide ramps, reaching 0 below, inside and above the codes */
+            ramp.d      = r & 1 ? 1 + rnd() % 64 : 1 + rnd() % 65535;
+            ramp.m      = UINT32_MAX / ramp.d;
+            ramp.k      = rnd() % (2 * 65536);
+            ramp.invert = r & 2 ? 1 : 0;
+            randomize_codes(codes, ramp.k - ramp.d / 2);
+            CHECK_ROWS(&ramp)
+        }
+        bench_new(dst_new, a, b, codes, &ramp, MAX_WIDTH);
+    }
+}
+
+void checkasm_check_vf_polaroverture(void)
+{
+    check_polaroverture(8);
+    report("polaroverture_8");
+
+    check_polaroverture(16);
+    report("polaroverture_16");
+}
