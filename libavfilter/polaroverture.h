@@ -24,6 +24,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "libavutil/common.h"
+
 /** B's weight in a blend: 0 shows A, PO_WEIGHT_ONE shows B. */
 #define PO_WEIGHT_BITS  15
 #define PO_WEIGHT_ONE   (1 << PO_WEIGHT_BITS)
@@ -46,7 +48,7 @@ static inline unsigned ff_polaroverture_ramp_weight(const PORamp *r, unsigned co
     int u = r->k - (int)code;
     unsigned x, x2, w;
 
-    u = u < 0 ? 0 : u > (int)r->d ? (int)r->d : u;
+    u = av_clip(u, 0, r->d);
     x  = ((uint32_t)u * r->m) >> 17;                                 /* Q15, 0..32767 */
     x2 = (x * x + (1 << 14)) >> 15;
     w  = (x2 * (3 * PO_WEIGHT_ONE - 2 * x) + (1 << 14)) >> 15;     /* 3x^2 - 2x^3, 0..32768 */

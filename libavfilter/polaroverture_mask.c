@@ -30,7 +30,12 @@
 
 #include "polaroverture_mask.h"
 
-const POCurvePreset ff_polaroverture_presets[] = {
+typedef struct POCurvePreset {
+    const char *name;
+    const char *expr;
+} POCurvePreset;
+
+static const POCurvePreset curve_presets[] = {
     { "cos",        "cos(theta)"                   },
     { "sin2",       "sin(2*theta)"                 },
     { "cos2",       "cos(2*theta)"                 },
@@ -46,35 +51,22 @@ const POCurvePreset ff_polaroverture_presets[] = {
 
 static const char *const curve_var_names[] = { "theta", "W", "H", NULL };
 
-const char *const ff_polaroverture_timing_names[] = { "linear", "area", NULL };
-const char *const ff_polaroverture_angle_names[]  = { "full", "half", NULL };
-
-int ff_polaroverture_parse_name(void *log_ctx, const char *option, const char *value,
-                                const char *const *names, int *result)
-{
-    for (int i = 0; names[i]; i++) {
-        if (!strcmp(value, names[i])) {
-            *result = i;
-            return 0;
-        }
-    }
-    av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': allowed values are", option, value);
-    for (int i = 0; names[i]; i++)
-        av_log(log_ctx, AV_LOG_ERROR, "%s %s", i ? "," : "", names[i]);
-    av_log(log_ctx, AV_LOG_ERROR, "\n");
-    return AVERROR(EINVAL);
-}
-
-int ff_polaroverture_eval_centre(void *log_ctx, const char *option, const char *expr,
-                                 double w, double h, double *value)
+int ff_polaroverture_eval_center(void *log_ctx, const char *option,
+                                 const char *expr, double w, double h,
+                                 double *value)
 {
     static const char *const var_names[] = { "W", "H", NULL };
     const double vars[] = { w, h };
     AVExpr *e = NULL;
-    int ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, log_ctx);
+    int ret;
 
+    /* not av_expr_parse_and_eval(): it returns the same error and NaN for an
+     * expression that does not parse and one that evaluates to NaN, which
+     * the messages tell apart */
+    ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, log_ctx);
     if (ret < 0) {
-        av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': expected an expression in W and H\n",
+        av_log(log_ctx, AV_LOG_ERROR,
+               "Invalid %s '%s': expected an expression in W and H\n",
                option, expr);
         return ret;
     }
@@ -89,9 +81,10 @@ int ff_polaroverture_eval_centre(void *log_ctx, const char *option, const char *
     return 0;
 }
 
-const char *ff_polaroverture_preset_expr(const char *name)
+/* the expression of a preset, or NULL if name is not one */
+static const char *preset_expr(const char *name)
 {
-    for (const POCurvePreset *p = ff_polaroverture_presets; p->name; p++)
+    for (const POCurvePreset *p = curve_presets; p->name; p++)
         if (!strcmp(p->name, name))
             return p->expr;
     return NULL;
@@ -99,7 +92,7 @@ const char *ff_polaroverture_preset_expr(const char *name)
 
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx)
 {
-    const char *preset = ff_polaroverture_preset_expr(curve);
+    const char *preset = preset_expr(curve);
     int ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
                             NULL, NULL, NULL, NULL, 0, log_ctx);
     if (ret < 0)
@@ -145,7 +138,7 @@ static inline double table_lookup(const float *table, double u)
     int i = (int)u;
     double frac, v0, v1;
 
-    i = i < 0 ? 0 : i > PO_CURVE_STEPS - 1 ? PO_CURVE_STEPS - 1 : i;
+    i = av_clip(i, 0, PO_CURVE_STEPS - 1);
     frac = u - i;
     v0 = table[i];
     v1 = table[i + 1];
@@ -156,7 +149,8 @@ static inline double table_lookup(const float *table, double u)
     return v0 + (v1 - v0) * frac;
 }
 
-double ff_polaroverture_curve_lookup(const POCurve *curve, double theta)
+/* |f(theta)| interpolated from the sampled curve */
+static double curve_lookup(const POCurve *curve, double theta)
 {
     return table_lookup(curve->theta, (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI)));
 }
@@ -183,7 +177,7 @@ int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin)
         row[0] = 0;
         for (int k = 1; k <= PO_SPIN_STEPS; k++) {
             double p = (double)k / PO_SPIN_STEPS;
-            double f = ff_polaroverture_curve_lookup(curve, wrap_angle(theta - spin * p));
+            double f = curve_lookup(curve, wrap_angle(theta - spin * p));
             if (p * f > best)   /* false for NaN */
                 best = p * f;
             row[k] = best;
@@ -216,7 +210,9 @@ static double reveal_on_row(const float *row, double rho)
     return (lo + (rho - row[lo]) / (row[hi] - row[lo])) / PO_SPIN_STEPS;
 }
 
-double ff_polaroverture_spin_reveal(const POSpinMap *sm, double dir, double rho)
+/* first progress at which a sample in the direction of diamond angle dir
+ * (0..4, see POCurve), at r / R = rho, is inside the turning curve */
+static double spin_reveal(const POSpinMap *sm, double dir, double rho)
 {
     double u = dir * (PO_SPIN_THETAS / 4.0);
     int i = av_clip((int)floor(u), 0, PO_SPIN_THETAS - 1);
@@ -248,7 +244,7 @@ static av_always_inline double threshold(const POCurve *curve, const POPolarPara
     }
 
     if (pp->spin)
-        return ff_polaroverture_spin_reveal(pp->spin, d, r / pp->radius);
+        return spin_reveal(pp->spin, d, r / pp->radius);
 
     f = table_lookup(curve->dir, d * (PO_CURVE_STEPS / 4.0));
     if (!(f > 0))
@@ -270,12 +266,6 @@ static inline double sample_dy(const POPolarParams *pp, int y)
     return (y + 0.5) * (1 << pp->log2_sy) - 0.5 - pp->y0;
 }
 
-double ff_polaroverture_threshold(const POCurve *curve, const POPolarParams *pp,
-                                  int x, int y)
-{
-    return threshold(curve, pp, sample_dx(pp, x), sample_dy(pp, y));
-}
-
 static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
 {
     double v;
@@ -292,16 +282,6 @@ static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
     }
     c = (int)v;     /* ceil, without the libm call */
     return c + (c < v);
-}
-
-uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t)
-{
-    return map_code(map, t);
-}
-
-uint16_t ff_polaroverture_code(double t)
-{
-    return ff_polaroverture_map_code(PO_CODES_LINEAR, t);
 }
 
 int ff_polaroverture_area_remap(POMask *masks, int nb_masks)

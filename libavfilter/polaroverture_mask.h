@@ -74,14 +74,6 @@ typedef struct POCurve {
 #define PO_TILE_W       64
 #define PO_TILE_H       16
 
-typedef struct POCurvePreset {
-    const char *name;
-    const char *expr;
-} POCurvePreset;
-
-/** Named curves, terminated by an entry with name NULL. */
-extern const POCurvePreset ff_polaroverture_presets[];
-
 /**
  * The rotational overture: the curve turns by spin * p. A sample is revealed
  * at the first p at which r <= p * R * |f(theta - spin * p)|; per direction
@@ -132,29 +124,37 @@ typedef struct POMask {
 /** Values of the timing and angle options, shared by polaroverture and polarmask. */
 enum POTiming { PO_TIMING_LINEAR, PO_TIMING_AREA };
 enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
-extern const char *const ff_polaroverture_timing_names[];
-extern const char *const ff_polaroverture_angle_names[];
 
-/**
- * Parse a named option value: its index in names[] (NULL-terminated).
- * @return 0, or AVERROR(EINVAL) with an error naming the option and the
- *         allowed values
- */
-int ff_polaroverture_parse_name(void *log_ctx, const char *option, const char *value,
-                                const char *const *names, int *result);
+/** The AVOptions of both, with their named values. */
+#define PO_TIMING_OPTION(offset, flags)                                       \
+    { "timing", "how the shape grows",                                        \
+      offset, AV_OPT_TYPE_INT, { .i64 = PO_TIMING_LINEAR },                   \
+      PO_TIMING_LINEAR, PO_TIMING_AREA, flags, .unit = "timing" },            \
+    { "linear", "the paper's: r = p*R*|f|",                                   \
+      0, AV_OPT_TYPE_CONST, { .i64 = PO_TIMING_LINEAR }, 0, 0, flags,         \
+      .unit = "timing" },                                                     \
+    { "area", "the same shapes, the replaced area growing linearly and "      \
+              "ending at p = 1",                                              \
+      0, AV_OPT_TYPE_CONST, { .i64 = PO_TIMING_AREA }, 0, 0, flags,           \
+      .unit = "timing" }
 
+#define PO_ANGLE_OPTION(offset, flags)                                        \
+    { "angle", "how theta is measured",                                       \
+      offset, AV_OPT_TYPE_INT, { .i64 = PO_ANGLE_FULL },                      \
+      PO_ANGLE_FULL, PO_ANGLE_HALF, flags, .unit = "angle" },                 \
+    { "full", "atan2(dy, dx)",                                                \
+      0, AV_OPT_TYPE_CONST, { .i64 = PO_ANGLE_FULL }, 0, 0, flags,            \
+      .unit = "angle" },                                                      \
+    { "half", "atan(dy/dx), as in the paper",                                 \
+      0, AV_OPT_TYPE_CONST, { .i64 = PO_ANGLE_HALF }, 0, 0, flags,            \
+      .unit = "angle" }
 /**
  * Evaluate a start point coordinate, an expression in W and H.
  * @return 0, or an error naming the option if it does not parse or is not finite
  */
-int ff_polaroverture_eval_centre(void *log_ctx, const char *option, const char *expr,
-                                 double w, double h, double *value);
-
-/**
- * Find a preset by name.
- * @return its expression, or NULL if name is not a preset
- */
-const char *ff_polaroverture_preset_expr(const char *name);
+int ff_polaroverture_eval_center(void *log_ctx, const char *option,
+                                 const char *expr, double w, double h,
+                                 double *value);
 
 /**
  * Parse a curve: a preset name or an expression in theta, W and H.
@@ -165,19 +165,6 @@ int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx
 /** Sample |f| into both tables of a curve. */
 void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w, double h);
 
-/** |f(theta)| interpolated from the sampled curve. */
-double ff_polaroverture_curve_lookup(const POCurve *curve, double theta);
-
-/** Switching threshold T of the sample at (x, y) of a plane, in plane units. */
-double ff_polaroverture_threshold(const POCurve *curve, const POPolarParams *pp,
-                                  int x, int y);
-
-/** Quantise a threshold to a code of the linear code map. */
-uint16_t ff_polaroverture_code(double t);
-
-/** Quantise a threshold with a code map. */
-uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t);
-
 /**
  * Build the reveal-time map of a curve turning by spin radians.
  * @return 0 or AVERROR(ENOMEM)
@@ -185,12 +172,6 @@ uint16_t ff_polaroverture_map_code(enum POCodeMap map, double t);
 int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);
-
-/**
- * First progress at which a sample in the direction of diamond angle dir
- * (0..4, see POCurve), at r / R = rho, is inside the turning curve.
- */
-double ff_polaroverture_spin_reveal(const POSpinMap *sm, double dir, double rho);
 
 /**
  * Area timing: replace each code (of PO_CODES_SPREAD) by the fraction of

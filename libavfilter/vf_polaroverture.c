@@ -80,19 +80,16 @@ typedef struct PolarOvertureContext {
     int64_t duration;           ///< microseconds
     int64_t offset;             ///< microseconds; negative: wait for "start"
     double reach;
-    char *timing_str;
+    int timing;                 ///< enum POTiming
     double softness;
-    char *easing_str;
+    int easing;                 ///< enum Easing
     int invert;
-    char *angle_str;
+    int angle;                  ///< enum POAngle
     double spin;
-    char *transition_str;
-    int align;
-
-    int timing, easing, angle, transition;  ///< the parsed names
+    int transition;             ///< enum Transition
+    int align;                  ///< enum Align
 
     AVExpr *curve;
-    POCurve *curve_tab;         ///< |f| sampled over one turn
     PolarOvertureDSPContext dsp;
 
     int nb_planes;
@@ -153,21 +150,30 @@ static const AVOption polaroverture_options[] = {
       OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000, INT64_MAX / 2, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)",
       OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 0, REACH_MAX, TFLAGS },
-    { "timing", "how the shape grows: linear (the paper's, r = p*R*|f|) or area "
-                "(the same shapes, the replaced area growing linearly and ending at p = 1)",
-      OFFSET(timing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, FLAGS },
+    PO_TIMING_OPTION(OFFSET(timing), FLAGS),
     { "softness", "edge width as a fraction of the transition, 0 for a hard edge",
       OFFSET(softness), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, 0, 1, TFLAGS },
-    { "easing", "curve applied to p: linear, in (p^3), out (1-(1-p)^3) or inout (cubic in, then out)",
-      OFFSET(easing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, TFLAGS },
+    { "easing", "curve applied to p",
+      OFFSET(easing), AV_OPT_TYPE_INT, { .i64 = EASING_LINEAR }, 0, EASING_INOUT, TFLAGS, .unit = "easing" },
+        { "linear", "p unchanged",
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_LINEAR }, 0, 0, TFLAGS, .unit = "easing" },
+        { "in", "p^3",
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_IN }, 0, 0, TFLAGS, .unit = "easing" },
+        { "out", "1-(1-p)^3",
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_OUT }, 0, 0, TFLAGS, .unit = "easing" },
+        { "inout", "cubic in, then out",
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_INOUT }, 0, 0, TFLAGS, .unit = "easing" },
     { "invert", "closing wipe: weight 1 - w(1 - p), the main input shrinking into the curve",
       OFFSET(invert), AV_OPT_TYPE_BOOL, { .i64 = 0 }, 0, 1, TFLAGS },
-    { "angle", "how theta is measured: full (atan2(dy, dx)) or half (atan(dy/dx), as in the paper)",
-      OFFSET(angle_str), AV_OPT_TYPE_STRING, { .str = "full" }, 0, 0, FLAGS },
+    PO_ANGLE_OPTION(OFFSET(angle), FLAGS),
     { "spin", "rotational overture: radians the curve turns over the transition",
       OFFSET(spin), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, -1000, 1000, TFLAGS },
-    { "transition", "polar (B grows along the curve) or fade (the paper's linear fade of every pixel)",
-      OFFSET(transition_str), AV_OPT_TYPE_STRING, { .str = "polar" }, 0, 0, FLAGS },
+    { "transition", "what is revealed",
+      OFFSET(transition), AV_OPT_TYPE_INT, { .i64 = TRANSITION_POLAR }, 0, TRANSITION_FADE, FLAGS, .unit = "transition" },
+        { "polar", "B grows along the curve",
+          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_POLAR }, 0, 0, FLAGS, .unit = "transition" },
+        { "fade", "the paper's linear fade of every sample",
+          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_FADE }, 0, 0, FLAGS, .unit = "transition" },
     { "align", "how the second input's frames are timed",
       OFFSET(align), AV_OPT_TYPE_INT, { .i64 = ALIGN_START }, 0, ALIGN_PTS, FLAGS, .unit = "align" },
         { "start", "the second input starts at the transition, as in xfade (files)",
@@ -224,9 +230,6 @@ static int query_formats(const AVFilterContext *ctx,
     return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
 }
 
-static const char *const easing_names[]     = { "linear", "in", "out", "inout", NULL };
-static const char *const transition_names[] = { "polar", "fade", NULL };
-
 static int check_reach(AVFilterContext *ctx, double reach)
 {
     if (!(reach >= REACH_MIN && reach <= REACH_MAX)) {
@@ -255,13 +258,6 @@ static av_cold int init(AVFilterContext *ctx)
                s->duration);
         return AVERROR(EINVAL);
     }
-    if ((ret = ff_polaroverture_parse_name(ctx, "timing", s->timing_str, ff_polaroverture_timing_names, &s->timing)) < 0 ||
-        (ret = ff_polaroverture_parse_name(ctx, "easing", s->easing_str, easing_names, &s->easing)) < 0 ||
-        (ret = ff_polaroverture_parse_name(ctx, "angle", s->angle_str, ff_polaroverture_angle_names, &s->angle)) < 0 ||
-        (ret = ff_polaroverture_parse_name(ctx, "transition", s->transition_str, transition_names,
-                          &s->transition)) < 0)
-        return ret;
-
     s->start_pts = AV_NOPTS_VALUE;
     s->second_first_pts = AV_NOPTS_VALUE;
     s->last_out_pts = AV_NOPTS_VALUE;
@@ -283,7 +279,6 @@ static av_cold void uninit(AVFilterContext *ctx)
 
     av_expr_free(s->curve);
     s->curve = NULL;
-    av_freep(&s->curve_tab);
     free_masks(s->masks);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
@@ -312,17 +307,17 @@ static int switches_early(const POMask *m)
 
 typedef struct MaskJob {
     POMask *mask;
+    const POCurve *curve;
     const POPolarParams *pp;
     enum POCodeMap codes;
 } MaskJob;
 
 static int mask_rows_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
-    PolarOvertureContext *s = ctx->priv;
     const MaskJob *job = arg;
     int h = job->mask->height;
 
-    ff_polaroverture_mask_rows(job->mask, s->curve_tab, job->pp, job->codes,
+    ff_polaroverture_mask_rows(job->mask, job->curve, job->pp, job->codes,
                                ff_slice_pos(h, jobnr, nb_jobs), ff_slice_pos(h, jobnr + 1, nb_jobs));
     return 0;
 }
@@ -338,8 +333,9 @@ static int mask_tiles_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_j
 }
 
 /**
- * Compute the masks of every plane geometry for the current options into
- * masks[]; s->masks is left alone, so that a failure keeps the old ones.
+ * Compute the masks of every plane geometry for the current options and
+ * the given curve into masks[]. The context is left alone, so that a
+ * failure keeps the old masks.
  */
 static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
 {
@@ -353,21 +349,31 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POSpinMap spin = { NULL };
+    POCurve *curve_tab;
     int has_direction;
-    enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR;
+    enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
+                                                       : PO_CODES_LINEAR;
     int ret;
 
-    if ((ret = ff_polaroverture_eval_centre(ctx, "x0", s->x0_str, w, h, &pp.x0)) < 0 ||
-        (ret = ff_polaroverture_eval_centre(ctx, "y0", s->y0_str, w, h, &pp.y0)) < 0)
+    ret = ff_polaroverture_eval_center(ctx, "x0", s->x0_str, w, h, &pp.x0);
+    if (ret < 0)
+        return ret;
+    ret = ff_polaroverture_eval_center(ctx, "y0", s->y0_str, w, h, &pp.y0);
+    if (ret < 0)
         return ret;
 
-    ff_polaroverture_curve_sample(s->curve_tab, curve, w, h);
-    has_direction = curve_has_direction(s->curve_tab);
+    curve_tab = av_malloc(sizeof(*curve_tab));
+    if (!curve_tab)
+        return AVERROR(ENOMEM);
+    ff_polaroverture_curve_sample(curve_tab, curve, w, h);
+    has_direction = curve_has_direction(curve_tab);
     if (!has_direction)
-        av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every direction: "
-               "nothing switches before the transition ends, which is a cut\n");
+        av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every "
+               "direction: nothing switches before the transition ends, which "
+               "is a cut\n");
     if (s->spin) {
-        if ((ret = ff_polaroverture_spin_init(&spin, s->curve_tab, s->spin)) < 0)
+        ret = ff_polaroverture_spin_init(&spin, curve_tab, s->spin);
+        if (ret < 0)
             goto fail;
         pp.spin = &spin;
     }
@@ -375,13 +381,15 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
         int mh = i ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
-        MaskJob job = { .mask = &masks[i], .pp = &pp, .codes = codes };
+        MaskJob job = { .mask = &masks[i], .curve = curve_tab, .pp = &pp,
+                        .codes = codes };
 
         pp.log2_sx = i ? desc->log2_chroma_w : 0;
         pp.log2_sy = i ? desc->log2_chroma_h : 0;
-        if ((ret = ff_polaroverture_mask_alloc(&masks[i], mw, mh)) < 0) {
-            av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n",
-                   mw, mh);
+        ret = ff_polaroverture_mask_alloc(&masks[i], mw, mh);
+        if (ret < 0) {
+            av_log(ctx, AV_LOG_ERROR,
+                   "Cannot allocate the %dx%d mask: out of memory\n", mw, mh);
             goto fail;
         }
         ff_filter_execute(ctx, mask_rows_slice, &job, NULL, FFMIN(mh, nb_jobs));
@@ -392,14 +400,20 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition ends, which "
                "is a cut: the start point (x0 %g, y0 %g) is too far from the frame for "
                "reach %g\n", pp.x0, pp.y0, s->reach);
-    if (s->timing == PO_TIMING_AREA &&
-        (ret = ff_polaroverture_area_remap(masks, s->nb_masks)) < 0)
-        goto fail;
+    if (s->timing == PO_TIMING_AREA) {
+        ret = ff_polaroverture_area_remap(masks, s->nb_masks);
+        if (ret < 0)
+            goto fail;
+    }
 
     ff_polaroverture_spin_free(&spin);
+    av_free(curve_tab);
+    av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
+           "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach, s->spin);
     return 0;
 fail:
     ff_polaroverture_spin_free(&spin);
+    av_free(curve_tab);
     free_masks(masks);
     return ret;
 }
@@ -496,8 +510,6 @@ static int config_output(AVFilterLink *outlink)
         s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
 
-    if (!s->curve_tab && !(s->curve_tab = av_malloc(sizeof(*s->curve_tab))))
-        return AVERROR(ENOMEM);
     free_masks(s->masks);
     if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
         return ret;
@@ -1150,7 +1162,8 @@ static int activate(AVFilterContext *ctx)
             if ((ret = wait_second(ctx, frame->pts)) < 0)
                 return ret;
             av_frame_free(&s->main_last);
-            if (!(s->main_last = av_frame_clone(frame)))
+            s->main_last = av_frame_clone(frame);
+            if (!s->main_last)
                 return AVERROR(ENOMEM);
             s->main_pending = NULL;
             s->last_out_pts = frame->pts;
@@ -1198,9 +1211,9 @@ static int activate(AVFilterContext *ctx)
 
 /** Options a command may change, saved so that a refused value is undone. */
 typedef struct LiveOptions {
-    char *curve, *x0, *y0, *easing;
+    char *curve, *x0, *y0;
     double reach, softness, spin;
-    int invert;
+    int easing, invert;
 } LiveOptions;
 
 static void free_live(LiveOptions *o)
@@ -1208,7 +1221,6 @@ static void free_live(LiveOptions *o)
     av_freep(&o->curve);
     av_freep(&o->x0);
     av_freep(&o->y0);
-    av_freep(&o->easing);
 }
 
 static int save_live(const PolarOvertureContext *s, LiveOptions *o)
@@ -1217,13 +1229,13 @@ static int save_live(const PolarOvertureContext *s, LiveOptions *o)
         .curve    = av_strdup(s->curve_str),
         .x0       = av_strdup(s->x0_str),
         .y0       = av_strdup(s->y0_str),
-        .easing   = av_strdup(s->easing_str),
         .reach    = s->reach,
         .softness = s->softness,
         .spin     = s->spin,
+        .easing   = s->easing,
         .invert   = s->invert,
     };
-    if (!o->curve || !o->x0 || !o->y0 || !o->easing) {
+    if (!o->curve || !o->x0 || !o->y0) {
         free_live(o);
         return AVERROR(ENOMEM);
     }
@@ -1236,27 +1248,65 @@ static void restore_live(PolarOvertureContext *s, LiveOptions *o)
     FFSWAP(char *, s->curve_str, o->curve);
     FFSWAP(char *, s->x0_str, o->x0);
     FFSWAP(char *, s->y0_str, o->y0);
-    FFSWAP(char *, s->easing_str, o->easing);
     s->reach    = o->reach;
     s->softness = o->softness;
     s->spin     = o->spin;
+    s->easing   = o->easing;
     s->invert   = o->invert;
     free_live(o);
+}
+
+/** Whether a change of the option needs new masks; the others only move
+ *  the edge, which every frame sets up anyway. */
+static int changes_geometry(const char *option)
+{
+    static const char *const geometry[] = { "curve", "x0", "y0", "reach", "spin" };
+
+    for (int i = 0; i < FF_ARRAY_ELEMS(geometry); i++)
+        if (!strcmp(option, geometry[i]))
+            return 1;
+    return 0;
+}
+
+/** Parse the curve and, once configured, build its masks; the context
+ *  changes only on success. */
+static int apply_geometry(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    POMask masks[2] = { { 0 } };
+    AVExpr *curve = NULL;
+    int ret;
+
+    ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx);
+    if (ret < 0)
+        return ret;
+    /* before configuration, config_output builds the masks */
+    if (ctx->outputs[0]->w) {
+        ret = build_masks(ctx, curve, masks);
+        if (ret < 0) {
+            av_expr_free(curve);
+            return ret;
+        }
+        free_masks(s->masks);
+        memcpy(s->masks, masks, sizeof(masks));
+    }
+    FFSWAP(AVExpr *, s->curve, curve);
+    av_expr_free(curve);
+    return 0;
 }
 
 static int process_command(AVFilterContext *ctx, const char *cmd, const char *args,
                            char *res, int res_len, int flags)
 {
     PolarOvertureContext *s = ctx->priv;
-    POMask masks[2] = { { 0 } };
-    AVExpr *curve = NULL;
     LiveOptions saved;
     const AVOption *opt;
-    int easing = s->easing, ret;
+    int ret;
 
     if (!strcmp(cmd, "start")) {
         if (s->phase != PHASE_BEFORE) {
-            av_log(ctx, AV_LOG_WARNING, "start: the transition has already begun\n");
+            av_log(ctx, AV_LOG_ERROR,
+                   "Command 'start' refused: the transition has already begun\n");
             return AVERROR(EINVAL);
         }
         s->start_requested = 1;
@@ -1271,37 +1321,23 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
         return AVERROR(ENOSYS);
     }
 
-    if ((ret = save_live(s, &saved)) < 0)
+    ret = save_live(s, &saved);
+    if (ret < 0)
         return ret;
-    if ((ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags)) < 0 ||
-        (ret = check_reach(ctx, s->reach)) < 0)
-        goto refuse;
-    if (!ctx->outputs[0]->w) {   /* not configured yet: config_output will build */
-        free_live(&saved);
+    ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags);
+    if (ret >= 0)
+        ret = check_reach(ctx, s->reach);
+    if (ret >= 0 && changes_geometry(cmd))
+        ret = apply_geometry(ctx);
+    if (ret < 0) {
+        av_log(ctx, AV_LOG_ERROR,
+               "Command '%s %s' refused (%s); the previous value is kept\n",
+               cmd, args ? args : "", av_err2str(ret));
+        restore_live(s, &saved);
         return ret;
     }
-    if ((ret = ff_polaroverture_parse_name(ctx, "easing", s->easing_str, easing_names, &easing)) < 0 ||
-        (ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx)) < 0 ||
-        (ret = build_masks(ctx, curve, masks)) < 0)
-        goto refuse;
-
-    free_masks(s->masks);
-    memcpy(s->masks, masks, sizeof(masks));
-    av_expr_free(s->curve);
-    s->curve = curve;
-    s->easing = easing;
     free_live(&saved);
     return 0;
-
-refuse:
-    av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused (%s); the previous value is kept\n",
-           cmd, args ? args : "", av_err2str(ret));
-    av_expr_free(curve);
-    restore_live(s, &saved);
-    if (ctx->outputs[0]->w)    /* the curve table holds the refused curve */
-        ff_polaroverture_curve_sample(s->curve_tab, s->curve, ctx->outputs[0]->w,
-                                      ctx->outputs[0]->h);
-    return ret;
 }
 
 static const AVFilterPad polaroverture_inputs[] = {

@@ -44,10 +44,11 @@ typedef struct PolarMaskContext {
     int w, h;
     AVRational frame_rate;
     int64_t duration;           ///< microseconds, negative: no end
-    char *curve_str, *x0_str, *y0_str, *timing_str, *angle_str;
+    char *curve_str, *x0_str, *y0_str;
     double reach;
+    int timing;                 ///< enum POTiming
+    int angle;                  ///< enum POAngle
 
-    int timing, angle;
     AVExpr *curve;
     AVFrame *map;
     int64_t pts, end_pts;
@@ -68,10 +69,8 @@ static const AVOption polarmask_options[] = {
     { "x0", "start point column, expression in W, H", OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, FLAGS },
     { "y0", "start point row, expression in W, H", OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)", OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, FLAGS },
-    { "timing", "linear (the paper's growth) or area (the replaced area growing linearly)",
-      OFFSET(timing_str), AV_OPT_TYPE_STRING, { .str = "linear" }, 0, 0, FLAGS },
-    { "angle", "full (atan2(dy, dx)) or half (atan(dy/dx), as in the paper)",
-      OFFSET(angle_str), AV_OPT_TYPE_STRING, { .str = "full" }, 0, 0, FLAGS },
+    PO_TIMING_OPTION(OFFSET(timing), FLAGS),
+    PO_ANGLE_OPTION(OFFSET(angle), FLAGS),
     { NULL }
 };
 
@@ -80,13 +79,7 @@ AVFILTER_DEFINE_CLASS(polarmask);
 static av_cold int init(AVFilterContext *ctx)
 {
     PolarMaskContext *s = ctx->priv;
-    int ret;
 
-    if ((ret = ff_polaroverture_parse_name(ctx, "timing", s->timing_str,
-                                           ff_polaroverture_timing_names, &s->timing)) < 0 ||
-        (ret = ff_polaroverture_parse_name(ctx, "angle", s->angle_str,
-                                           ff_polaroverture_angle_names, &s->angle)) < 0)
-        return ret;
     return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
 }
 
@@ -117,23 +110,34 @@ static int config_output(AVFilterLink *outlink)
     s->end_pts = s->duration < 0 ? INT64_MAX :
                  av_rescale_q(s->duration, AV_TIME_BASE_Q, outlink->time_base);
 
-    if ((ret = ff_polaroverture_eval_centre(ctx, "x0", s->x0_str, s->w, s->h, &pp.x0)) < 0 ||
-        (ret = ff_polaroverture_eval_centre(ctx, "y0", s->y0_str, s->w, s->h, &pp.y0)) < 0)
+    ret = ff_polaroverture_eval_center(ctx, "x0", s->x0_str, s->w, s->h, &pp.x0);
+    if (ret < 0)
         return ret;
-    if (!(curve = av_malloc(sizeof(*curve))) ||
-        ff_polaroverture_mask_alloc(&mask, s->w, s->h) < 0) {
-        av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n", s->w, s->h);
+    ret = ff_polaroverture_eval_center(ctx, "y0", s->y0_str, s->w, s->h, &pp.y0);
+    if (ret < 0)
+        return ret;
+    curve = av_malloc(sizeof(*curve));
+    if (curve)
+        ret = ff_polaroverture_mask_alloc(&mask, s->w, s->h);
+    if (!curve || ret < 0) {
+        av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n",
+               s->w, s->h);
         ret = AVERROR(ENOMEM);
         goto end;
     }
     ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h);
     ff_polaroverture_mask_build(&mask, curve, &pp,
-                                s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD : PO_CODES_LINEAR);
-    if (s->timing == PO_TIMING_AREA && (ret = ff_polaroverture_area_remap(&mask, 1)) < 0)
-        goto end;
+                                s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
+                                                            : PO_CODES_LINEAR);
+    if (s->timing == PO_TIMING_AREA) {
+        ret = ff_polaroverture_area_remap(&mask, 1);
+        if (ret < 0)
+            goto end;
+    }
 
     av_frame_free(&s->map);
-    if (!(s->map = ff_get_video_buffer(outlink, s->w, s->h))) {
+    s->map = ff_get_video_buffer(outlink, s->w, s->h);
+    if (!s->map) {
         ret = AVERROR(ENOMEM);
         goto end;
     }
@@ -164,7 +168,8 @@ static int activate(AVFilterContext *ctx)
         ff_outlink_set_status(outlink, AVERROR_EOF, s->pts);
         return 0;
     }
-    if (!(frame = av_frame_clone(s->map)))
+    frame = av_frame_clone(s->map);
+    if (!frame)
         return AVERROR(ENOMEM);
     frame->pts = s->pts++;
     frame->duration = 1;

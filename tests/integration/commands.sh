@@ -27,6 +27,17 @@ for cmd in "curve rose3" "x0 0" "y0 H" "reach 0.5" "softness 0.2" "easing in" "i
     check "command '$cmd': it changed the output" test "$(frames_of cmd 15 31)" != "$(frames_of base 15 31)"
 done
 
+# geometry commands build new masks; softness, easing and invert only move
+# the edge, which every frame sets up, and build nothing
+for cmd in "curve rose3" "x0 0" "reach 0.5" "spin 2" "softness 0.2" "easing in" "invert 1"; do
+    printf '%s\n' "0.6 polaroverture $cmd;" > "$WORK/cmds.txt"
+    builds=$("$FFMPEG" -nostdin -hide_banner -loglevel debug -filter_complex \
+             "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8" \
+             -f null - 2>&1 | grep -c "Masks built: ")
+    case ${cmd%% *} in softness|easing|invert) want=1 ;; *) want=2 ;; esac
+    check_eq "command '$cmd': masks built $want times in all" "$builds" "$want"
+done
+
 # refused values: an error, the old value kept, the stream goes on
 for cmd in "curve cos(" "softness 2" "easing fast" "x0 0/0" "curve nothing"; do
     printf '%s\n' "0.6 polaroverture $cmd;" > "$WORK/cmds.txt"
@@ -74,6 +85,16 @@ check_eq "start: 20 main frames, 10 blended, 40 second" "$(wc -l < "$WORK/start.
 check_eq "start: main passes until the command" "$(frames_of start 0 20)" "$(frames_of main 0 20)"
 check "start: blending from frame 21" test "$(frames_of start 21 21)" != "$(frames_of main 21 21)"
 check_eq "start: timestamps 0..69" "$(cut -d' ' -f1 "$WORK/start.crc" | tr '\n' ' ')" "$(seq 0 69 | tr '\n' ' ')"
+
+# a second start, once the transition runs: refused, saying so; the output
+# is as with the first one alone
+printf '%s\n' "0.8 polaroverture start;" "1.0 polaroverture start;" > "$WORK/cmds.txt"
+log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel error -filter_complex \
+      "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=-1:duration=0.4" \
+      -bitexact -f framecrc "$WORK/start2.txt" 2>&1 | sed 's/^\[[^]]*\] //')
+awk -F', *' '/^[0-9]/ { print $2, $6 }' "$WORK/start2.txt" > "$WORK/start2.crc"
+check_eq "second start: refused" "$log" "Command 'start' refused: the transition has already begun"
+check_eq "second start: output as with one" "$(frames_of start2 0 69)" "$(frames_of start 0 69)"
 
 # offset=-1 and no command: main plays out, then the transition at its end
 crc_of "testsrc2=s=$S:r=25:d=1[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=-1:duration=0.4" > "$WORK/nostart.crc"

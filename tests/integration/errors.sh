@@ -35,10 +35,26 @@ expect_error "offset between -1 and 0" \
     "Invalid offset -0.5 s: it must be >= 0, or -1 to wait for the start command" "${G}polaroverture=offset=-0.5"
 expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite number of pixels is required" \
     "${G}polaroverture=x0=1/0"
-expect_error "unknown timing" "Invalid timing 'fast': allowed values are linear, area" "${G}polaroverture=timing=fast"
-expect_error "unknown easing" "Invalid easing 'cubic': allowed values are linear, in, out, inout" "${G}polaroverture=easing=cubic"
-expect_error "unknown angle" "Invalid angle 'quarter': allowed values are full, half" "${G}polaroverture=angle=quarter"
-expect_error "unknown transition" "Invalid transition 'wipe': allowed values are polar, fade" "${G}polaroverture=transition=wipe"
+# named values are AVOption constants: AVOption names the option and the
+# value, `-h filter=` lists the allowed ones under each option
+for bad in timing=fast easing=cubic angle=quarter transition=wipe; do
+    expect_error "unknown ${bad%%=*}" "Unable to parse \"${bad%%=*}\" option value \"${bad#*=}\"" \
+        "${G}polaroverture=$bad"
+done
+expect_error "timing out of range" "Value 2.000000 for parameter 'timing' out of range [0 - 1]" \
+    "${G}polaroverture=timing=2"
+help=$("$FFMPEG" -hide_banner -h filter=polaroverture 2>&1)
+for option in "timing linear area" "easing linear in out inout" "angle full half" \
+              "transition polar fade" "align start pts"; do
+    set -- $option
+    name=$1
+    shift
+    listed=$(echo "$help" | awk -v o="$name" '
+        $1 == o && $2 ~ /^<int>/ { on = 1; next }
+        on && $2 ~ /^[0-9]+$/ { printf "%s%s", sep, $1; sep = " "; next }
+        { on = 0 }')
+    check_eq "-h filter=polaroverture lists the values of $name" "$listed" "$*"
+done
 expect_error "softness above 1" "Value 1.500000 for parameter 'softness' out of range [0 - 1]" "${G}polaroverture=softness=1.5"
 expect_error "negative softness" "Value -0.100000 for parameter 'softness' out of range [0 - 1]" "${G}polaroverture=softness=-0.1"
 expect_error "unknown variable in the curve" "Invalid curve 'cos(phi)'" "${G}polaroverture=curve=cos(phi)"

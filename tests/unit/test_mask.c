@@ -1,5 +1,6 @@
 /*
- * Unit tests of the polaroverture mask math (polaroverture_mask.c).
+ * Unit tests of the polaroverture mask math. The unit is included, as
+ * FFmpeg's own tests do, so that its static functions can be tested.
  */
 
 #include <check.h>
@@ -9,7 +10,19 @@
 #include "libavutil/eval.h"
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
-#include "libavfilter/polaroverture_mask.h"
+#include "libavfilter/polaroverture_mask.c"
+
+/* switching threshold T of the sample at (x, y) of a plane */
+static double threshold_at(const POCurve *curve, const POPolarParams *pp,
+                           int x, int y)
+{
+    return threshold(curve, pp, sample_dx(pp, x), sample_dy(pp, y));
+}
+
+static uint16_t linear_code(double t)
+{
+    return map_code(PO_CODES_LINEAR, t);
+}
 
 static POCurve *sample(const char *curve, double w, double h)
 {
@@ -67,7 +80,7 @@ START_TEST(test_preset_thresholds)
         int x = 40 + points[k][0], y = 30 + points[k][1];
         double theta = atan2(points[k][1], points[k][0]);
         double f = fabs(pc->f(theta));
-        double got = ff_polaroverture_threshold(absf, &pp, x, y);
+        double got = threshold_at(absf, &pp, x, y);
 
         if (!(f > 0)) {
             ck_assert_msg(isinf(got), "%s at (%d,%d): T=%g, expected inf", pc->name, x, y, got);
@@ -88,13 +101,13 @@ START_TEST(test_exact_axis_values)
      * cos is 0: that ray never switches before p = 1 */
     POPolarParams pp = { .x0 = 10, .y0 = 10, .radius = 100 };
     POCurve *absf = sample("cos", 20, 20);
-    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, 15, 10), 0.05, 1e-12);
-    ck_assert_uint_eq(ff_polaroverture_code(ff_polaroverture_threshold(absf, &pp, 10, 17)),
+    ck_assert_double_eq_tol(threshold_at(absf, &pp, 15, 10), 0.05, 1e-12);
+    ck_assert_uint_eq(linear_code(threshold_at(absf, &pp, 10, 17)),
                       PO_CODE_NEVER);
     av_free(absf);
 
     absf = sample("cardioid", 20, 20);
-    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, 18, 10), 0.04, 1e-12);
+    ck_assert_double_eq_tol(threshold_at(absf, &pp, 18, 10), 0.04, 1e-12);
     av_free(absf);
 }
 END_TEST
@@ -107,7 +120,7 @@ START_TEST(test_chroma_positions_420)
 
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
-            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, i, j),
+            ck_assert_double_eq_tol(threshold_at(absf, &pp, i, j),
                                     hypot(2 * i - 7.25, 2 * j + 0.5 - 3.5) / 50, 1e-12);
     av_free(absf);
 }
@@ -121,7 +134,7 @@ START_TEST(test_chroma_positions_422)
 
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
-            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, i, j),
+            ck_assert_double_eq_tol(threshold_at(absf, &pp, i, j),
                                     hypot(2 * i - 5, j - 2.5) / 40, 1e-12);
     av_free(absf);
 }
@@ -157,40 +170,40 @@ START_TEST(test_nonfinite_curves)
 
     /* 0/0 is NaN everywhere: nothing switches */
     absf = sample("0/0", 8, 8);
-    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 1, 2)));
-    ck_assert_uint_eq(ff_polaroverture_code(ff_polaroverture_threshold(absf, &pp, 1, 2)),
+    ck_assert(isinf(threshold_at(absf, &pp, 1, 2)));
+    ck_assert_uint_eq(linear_code(threshold_at(absf, &pp, 1, 2)),
                       PO_CODE_NEVER);
     av_free(absf);
 
     /* 1/0 is infinite everywhere: everything switches at once */
     absf = sample("1/0", 8, 8);
-    ck_assert_double_eq(ff_polaroverture_threshold(absf, &pp, 1, 2), 0);
+    ck_assert_double_eq(threshold_at(absf, &pp, 1, 2), 0);
     av_free(absf);
 
     /* sqrt of a negative number is NaN; zero is zero */
     absf = sample("sqrt(-1-theta*theta)", 8, 8);
-    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 7, 1)));
+    ck_assert(isinf(threshold_at(absf, &pp, 7, 1)));
     av_free(absf);
     absf = sample("0", 8, 8);
-    ck_assert(isinf(ff_polaroverture_threshold(absf, &pp, 7, 1)));
+    ck_assert(isinf(threshold_at(absf, &pp, 7, 1)));
     av_free(absf);
 }
 END_TEST
 
 START_TEST(test_codes)
 {
-    ck_assert_uint_eq(ff_polaroverture_code(0), 0);
-    ck_assert_uint_eq(ff_polaroverture_code(-1), 0);
-    ck_assert_uint_eq(ff_polaroverture_code(1), PO_CODE_ONE);
-    ck_assert_uint_eq(ff_polaroverture_code(1.0000001), PO_CODE_ONE + 1);
-    ck_assert_uint_eq(ff_polaroverture_code(PO_T_MAX), 2 * PO_CODE_ONE);
-    ck_assert_uint_eq(ff_polaroverture_code(PO_T_MAX * 1.0000001), PO_CODE_NEVER);
-    ck_assert_uint_eq(ff_polaroverture_code(NAN), PO_CODE_NEVER);
-    ck_assert_uint_eq(ff_polaroverture_code(INFINITY), PO_CODE_NEVER);
+    ck_assert_uint_eq(linear_code(0), 0);
+    ck_assert_uint_eq(linear_code(-1), 0);
+    ck_assert_uint_eq(linear_code(1), PO_CODE_ONE);
+    ck_assert_uint_eq(linear_code(1.0000001), PO_CODE_ONE + 1);
+    ck_assert_uint_eq(linear_code(PO_T_MAX), 2 * PO_CODE_ONE);
+    ck_assert_uint_eq(linear_code(PO_T_MAX * 1.0000001), PO_CODE_NEVER);
+    ck_assert_uint_eq(linear_code(NAN), PO_CODE_NEVER);
+    ck_assert_uint_eq(linear_code(INFINITY), PO_CODE_NEVER);
     /* the paper's p = k/8 are whole codes, so T = k/8 switches exactly at k/8 */
     for (int k = 1; k < 8; k++)
-        ck_assert_uint_eq(ff_polaroverture_code(k / 8.0), k * (PO_CODE_ONE / 8));
-    ck_assert_uint_eq(ff_polaroverture_code(1e-9), 1);
+        ck_assert_uint_eq(linear_code(k / 8.0), k * (PO_CODE_ONE / 8));
+    ck_assert_uint_eq(linear_code(1e-9), 1);
 }
 END_TEST
 
@@ -230,8 +243,8 @@ START_TEST(test_parse_errors)
     ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "notapreset", NULL), 0);
     ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "W/H*cos(theta)+PI", NULL), 0);
     av_expr_free(e);
-    ck_assert_str_eq(ff_polaroverture_preset_expr("cosec3"), "0.25/sin(3*theta)");
-    ck_assert_ptr_null(ff_polaroverture_preset_expr("cosec"));
+    ck_assert_str_eq(preset_expr("cosec3"), "0.25/sin(3*theta)");
+    ck_assert_ptr_null(preset_expr("cosec"));
 }
 END_TEST
 
@@ -314,7 +327,7 @@ START_TEST(test_spin_reveal)
         double theta = -M_PI + i * (2 * M_PI / 64) + 0.01;
         for (int j = 1; j <= 8; j++) {
             double rho = j / 10.0;
-            double t = ff_polaroverture_spin_reveal(&sm, diamond_of(theta), rho);
+            double t = spin_reveal(&sm, diamond_of(theta), rho);
             double best = 0;
             for (int k = 0; k <= 4000; k++) {
                 double p = k / 4000.0;
@@ -343,9 +356,9 @@ START_TEST(test_spin_circle_unchanged)
     ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3), 0);
     for (int y = 0; y < 20; y++)
         for (int x = 0; x < 40; x++) {
-            double t = ff_polaroverture_threshold(absf, &pp, x, y);
+            double t = threshold_at(absf, &pp, x, y);
             pp.spin = &sm;
-            ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &pp, x, y), t, 1e-4);
+            ck_assert_double_eq_tol(threshold_at(absf, &pp, x, y), t, 1e-4);
             pp.spin = NULL;
         }
     ff_polaroverture_spin_free(&sm);
@@ -363,11 +376,11 @@ START_TEST(test_half_angle)
     double r = hypot(3, 1);
 
     /* (13, 11): theta = atan(1/3); (7, 9): atan2 gives theta - pi */
-    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &half, 7, 9),
-                            ff_polaroverture_threshold(absf, &half, 13, 11), 1e-9);
-    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &half, 7, 9),
+    ck_assert_double_eq_tol(threshold_at(absf, &half, 7, 9),
+                            threshold_at(absf, &half, 13, 11), 1e-9);
+    ck_assert_double_eq_tol(threshold_at(absf, &half, 7, 9),
                             r / (20 * (cos(atan(1 / 3.0)) + sin(atan(1 / 3.0)))), 1e-6);
-    ck_assert_double_eq_tol(ff_polaroverture_threshold(absf, &full, 7, 9),
+    ck_assert_double_eq_tol(threshold_at(absf, &full, 7, 9),
                             r / (20 * fabs(cos(atan2(-1, -3)) + sin(atan2(-1, -3)))), 1e-6);
     av_free(absf);
 }
