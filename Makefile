@@ -78,7 +78,7 @@ FFMPEG_FLAGS += --cc=$(FFMPEG_CC)
 endif
 
 .PHONY: all ffmpeg check check-unit check-fate check-integration check-versions \
-        demo doc install upstream-patch clean distclean help
+        demo doc install upstream-patch check-upstream clean distclean help
 
 all: ffmpeg
 
@@ -170,6 +170,10 @@ install: ffmpeg doc
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
 	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" $(FFMPEG_API)
 
+# the patch applied to a pristine tree and tested there, patcheck over it
+check-upstream: upstream-patch
+	@tools/check-upstream $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(CCACHE)"
+
 clean:
 	rm -rf $(BUILDDIR) demo
 
@@ -177,15 +181,21 @@ distclean: clean
 	rm -f config.mak
 
 help:
-	@echo "make                 build $(FFMPEG) and $(FFPROBE) with polaroverture"
-	@echo "make check           unit, FATE and integration tests"
+	@echo "make                 build $(FFMPEG) and $(FFPROBE) with polaroverture (make ffmpeg: the same)"
+	@echo "make check           unit, FATE and integration tests (make check-unit, check-fate,"
+	@echo "                     check-integration: one group)"
 	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
+	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
+	@echo "make check-valgrind  a subset under valgrind"
+	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
+	@echo "make gallery         the README's pictures (doc/images), from built-in sources"
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
 	@echo "make install         install ffmpeg, ffprobe, zmqsend, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
 	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
-	@echo "make check-asan, check-valgrind, fuzz-run   the reliability checks"
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
+	@echo "make check-upstream  that patch applied to a pristine FFmpeg $(FFMPEG_VERSION), built and tested, patcheck"
+	@echo "make clean           remove $(BUILDDIR) and demo/ (make distclean: config.mak too)"
 
 # --- benchmarks (not tests: they print a table and assert nothing) ---
 

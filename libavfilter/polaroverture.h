@@ -1,5 +1,6 @@
 /*
  * polaroverture: pixel kernels
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -32,37 +33,41 @@
 
 /**
  * A soft edge as integer arithmetic on the codes, the same in C and SIMD:
- * B's weight is smoothstep((k - code) / d), i.e. smoothstep((q (1 + s) - T) / s)
- * with k = q (1 + s) and d = s in code units; invert gives 1 - that.
+ * B's weight is smoothstep((k - code) / d), that is
+ * smoothstep((q (1 + s) - T) / s) with k = q (1 + s) and d = s in code
+ * units; invert gives 1 - that.
  * x86/vf_polaroverture.asm reads the fields at offsets 0, 4, 8 and 12.
  */
 typedef struct PORamp {
     int k;              ///< code at which the weight reaches 0
     unsigned d;         ///< ramp width in codes, 1 .. 65535
-    unsigned m;         ///< (2^32 - 1) / d: the ramp position in Q15 is (u * m) >> 17
+    unsigned m;         ///< (2^32 - 1) / d: ramp position in Q15 (u * m) >> 17
     int invert;
 } PORamp;
 
-static inline unsigned ff_polaroverture_ramp_weight(const PORamp *r, unsigned code)
+static inline unsigned ff_polaroverture_ramp_weight(const PORamp *r,
+                                                    unsigned code)
 {
     int u = r->k - (int)code;
     unsigned x, x2, w;
 
     u = av_clip(u, 0, r->d);
-    x  = ((uint32_t)u * r->m) >> 17;                                 /* Q15, 0..32767 */
+    /* x in Q15, 0..32767; w = 3x^2 - 2x^3, 0..32768 */
+    x  = ((uint32_t)u * r->m) >> 17;
     x2 = (x * x + (1 << 14)) >> 15;
-    w  = (x2 * (3 * PO_WEIGHT_ONE - 2 * x) + (1 << 14)) >> 15;     /* 3x^2 - 2x^3, 0..32768 */
+    w  = (x2 * (3 * PO_WEIGHT_ONE - 2 * x) + (1 << 14)) >> 15;
     return r->invert ? PO_WEIGHT_ONE - w : w;
 }
 
 typedef struct PolarOvertureDSPContext {
     /**
-     * A soft edge: dst[x] = A and B mixed by ff_polaroverture_ramp_weight(codes[x]),
-     * rounded to nearest. Samples are 1 byte for depth 8, else 2 bytes;
-     * width is in samples.
+     * A soft edge: dst[x] = A and B mixed by
+     * ff_polaroverture_ramp_weight(codes[x]), rounded to nearest. Samples
+     * are 1 byte for depth 8, else 2 bytes; width is in samples.
      */
     void (*blend_ramp)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                       const uint16_t *codes, const PORamp *ramp, ptrdiff_t width);
+                       const uint16_t *codes, const PORamp *ramp,
+                       ptrdiff_t width);
     /** One weight for the whole row (0 < weight < PO_WEIGHT_ONE). */
     void (*blend_uniform)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
                           unsigned weight, ptrdiff_t width);

@@ -1,5 +1,6 @@
 /*
  * polaroverture: differences between the supported FFmpeg versions
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *

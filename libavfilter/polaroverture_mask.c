@@ -1,5 +1,6 @@
 /*
  * polaroverture: polar threshold masks
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -63,7 +64,8 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
     /* not av_expr_parse_and_eval(): it returns the same error and NaN for an
      * expression that does not parse and one that evaluates to NaN, which
      * the messages tell apart */
-    ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0, log_ctx);
+    ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0,
+                        log_ctx);
     if (ret < 0) {
         av_log(log_ctx, AV_LOG_ERROR,
                "Invalid %s '%s': expected an expression in W and H\n",
@@ -90,16 +92,17 @@ static const char *preset_expr(const char *name)
     return NULL;
 }
 
-int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx)
+int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
+                                 void *log_ctx)
 {
     const char *preset = preset_expr(curve);
     int ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
                             NULL, NULL, NULL, NULL, 0, log_ctx);
     if (ret < 0)
-        av_log(log_ctx, AV_LOG_ERROR,
-               "Invalid curve '%s': expected a preset (cos, sin2, cos2, cossin, "
-               "cosec3, circle, cardioid, rose3, rose4, lemniscate) or an "
-               "expression in theta, W and H\n", curve);
+        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%s': expected a preset "
+               "(cos, sin2, cos2, cossin, cosec3, circle, cardioid, rose3, "
+               "rose4, lemniscate) or an expression in theta, W and H\n",
+               curve);
     return ret;
 }
 
@@ -120,7 +123,8 @@ static double diamond_theta(double d)
     return theta > M_PI ? theta - 2 * M_PI : theta;
 }
 
-void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w, double h)
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                   double h)
 {
     double vars[3] = { 0, w, h };
 
@@ -152,7 +156,8 @@ static inline double table_lookup(const float *table, double u)
 /* |f(theta)| interpolated from the sampled curve */
 static double curve_lookup(const POCurve *curve, double theta)
 {
-    return table_lookup(curve->theta, (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI)));
+    return table_lookup(curve->theta,
+                        (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI)));
 }
 
 /* angle in [-pi, pi) */
@@ -162,7 +167,8 @@ static double wrap_angle(double a)
     return (a < 0 ? a + 2 * M_PI : a) - M_PI;
 }
 
-int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin)
+av_cold int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
+                                      double spin)
 {
     sm->reach = av_malloc_array((size_t)PO_SPIN_THETAS * (PO_SPIN_STEPS + 1),
                                 sizeof(*sm->reach));
@@ -201,7 +207,7 @@ static double reveal_on_row(const float *row, double rho)
     if (!(row[hi] >= rho))
         return INFINITY;
     while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
+        int mid = (lo + hi) >> 1;
         if (row[mid] >= rho)
             hi = mid;
         else
@@ -226,12 +232,12 @@ static double spin_reveal(const POSpinMap *sm, double dir, double rho)
     return t0 + (t1 - t0) * frac;
 }
 
-static av_always_inline double threshold(const POCurve *curve, const POPolarParams *pp,
-                                          double dx, double dy)
+static av_always_inline double
+threshold(const POCurve *curve, const POPolarParams *pp, double dx, double dy)
 {
     double r = sqrt(dx * dx + dy * dy), d, f;
 
-    if (r == 0)     /* the centre itself: on every curve not zero there */
+    if (!r)         /* the center itself: on every curve not zero there */
         d = 0;
     else
         d = diamond(dx, dy);
@@ -255,7 +261,7 @@ static av_always_inline double threshold(const POCurve *curve, const POPolarPara
 }
 
 /* Chroma samples sit where MPEG-2 and H.264 put them by default:
- * left-sited horizontally, centred vertically. */
+ * left-sited horizontally, centered vertically. */
 static inline double sample_dx(const POPolarParams *pp, int x)
 {
     return (double)x * (1 << pp->log2_sx) - pp->x0;
@@ -286,7 +292,7 @@ static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
 
 int ff_polaroverture_area_remap(POMask *masks, int nb_masks)
 {
-    const POMask *luma = &masks[0];
+    const POMask *luma = masks;
     size_t n = (size_t)luma->width * luma->height;
     uint64_t below = 0;
     uint32_t *count = av_calloc(PO_NB_CODES, sizeof(*count));
@@ -321,8 +327,11 @@ int ff_polaroverture_area_remap(POMask *masks, int nb_masks)
 
 int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
 {
+    size_t tiles;
+
     memset(m, 0, sizeof(*m));
-    if (width <= 0 || height <= 0 || (size_t)width > SIZE_MAX / sizeof(*m->codes) / height)
+    if (width <= 0 || height <= 0 ||
+        (size_t)width > SIZE_MAX / sizeof(*m->codes) / height)
         return AVERROR(ENOMEM);
 
     m->width   = width;
@@ -330,8 +339,9 @@ int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
     m->tiles_x = (width  + PO_TILE_W - 1) / PO_TILE_W;
     m->tiles_y = (height + PO_TILE_H - 1) / PO_TILE_H;
     m->codes    = av_malloc_array((size_t)width * height, sizeof(*m->codes));
-    m->tile_min = av_malloc_array((size_t)m->tiles_x * m->tiles_y, sizeof(*m->tile_min));
-    m->tile_max = av_malloc_array((size_t)m->tiles_x * m->tiles_y, sizeof(*m->tile_max));
+    tiles = (size_t)m->tiles_x * m->tiles_y;
+    m->tile_min = av_malloc_array(tiles, sizeof(*m->tile_min));
+    m->tile_max = av_malloc_array(tiles, sizeof(*m->tile_max));
     if (!m->codes || !m->tile_min || !m->tile_max) {
         ff_polaroverture_mask_free(m);
         return AVERROR(ENOMEM);
@@ -346,8 +356,9 @@ void ff_polaroverture_mask_free(POMask *m)
     av_freep(&m->tile_max);
 }
 
-void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
-                                enum POCodeMap map, int y0, int y1)
+void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve,
+                                const POPolarParams *pp, enum POCodeMap map,
+                                int y0, int y1)
 {
     for (int y = y0; y < y1; y++) {
         uint16_t *row = m->codes + (size_t)y * m->width;

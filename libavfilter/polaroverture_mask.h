@@ -1,5 +1,6 @@
 /*
  * polaroverture: polar threshold masks
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -24,7 +25,7 @@
  * polar coordinates, curve sampling, switching thresholds and their
  * quantised 16-bit codes.
  *
- * A sample at polar position (r, theta) around the centre switches from A to
+ * A sample at polar position (r, theta) around the center switches from A to
  * B at progress T = r / (R * |f(theta)|). T is stored as a code
  * c = ceil(T * PO_CODE_ONE) so that "T <= p" becomes the integer test
  * "c <= floor(p * PO_CODE_ONE)", exact whenever p * PO_CODE_ONE is whole.
@@ -41,7 +42,8 @@
 
 /** Samples of |f| over one turn; each table has one more entry. */
 #ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-#define PO_CURVE_STEPS  2048    /* a fuzzer wants many runs a second more than fine curves */
+/* a fuzzer wants many runs a second more than fine curves */
+#define PO_CURVE_STEPS  2048
 #else
 #define PO_CURVE_STEPS  65536
 #endif
@@ -52,20 +54,24 @@
  * one division instead of an atan2, for the per-sample thresholds.
  */
 typedef struct POCurve {
-    float theta[PO_CURVE_STEPS + 1];    ///< at theta = -pi + 2 pi i / PO_CURVE_STEPS
-    float dir[PO_CURVE_STEPS + 1];      ///< at diamond angle 4 i / PO_CURVE_STEPS
+    float theta[PO_CURVE_STEPS + 1]; ///< at theta = -pi + 2 pi i / STEPS
+    float dir[PO_CURVE_STEPS + 1];   ///< at diamond angle 4 i / STEPS
 } POCurve;
 
 /**
  * Code of T = 1. 32760 = 2^3 * 3^2 * 5 * 7 * 13, so p = k / n lands exactly
- * on a code for n = 2..10, 12, 13, 14, 15 and many more (the paper's fr - 1 = 8).
+ * on a code for n = 2..10, 12, 13, 14, 15 and many more (the paper's
+ * fr - 1 = 8).
  */
 #define PO_CODE_ONE     32760
 
 /** Largest threshold with a code of its own; T = 2 is 2 * PO_CODE_ONE. */
 #define PO_T_MAX        2.0
 
-/** Code of samples that never switch before p = 1 at any softness (T > 2, |f| = 0, NaN). */
+/**
+ * Code of samples that never switch before p = 1 at any softness (T > 2,
+ * |f| = 0, NaN).
+ */
 #define PO_CODE_NEVER   65535
 
 #define PO_NB_CODES     65536
@@ -89,14 +95,14 @@ typedef struct POCurve {
 #endif
 
 typedef struct POSpinMap {
-    float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 running maxima
+    float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 maxima
 } POSpinMap;
 
 /** Where a plane's samples sit and how the polar coordinates are taken. */
 typedef struct POPolarParams {
-    double x0, y0;      ///< centre, luma pixel coordinates (0 = centre of first pixel)
+    double x0, y0;      ///< center in luma pixels (0: first pixel's center)
     double radius;      ///< R = reach * max(W, H)
-    int half_angle;     ///< fold theta into [-pi/2, pi/2] (the paper's plain atan)
+    int half_angle;     ///< fold theta into [-pi/2, pi/2] (the paper's atan)
     int log2_sx;        ///< horizontal subsampling of the plane
     int log2_sy;        ///< vertical subsampling of the plane
     const POSpinMap *spin;  ///< reveal times of a turning curve, or NULL
@@ -104,8 +110,9 @@ typedef struct POPolarParams {
 
 /**
  * How thresholds become codes. Linear timing: code = ceil(T * PO_CODE_ONE),
- * PO_CODE_NEVER above T = PO_T_MAX. Area timing orders all thresholds, so it first
- * spreads [0, inf] over the codes with T / (1 + T), then ranks them.
+ * PO_CODE_NEVER above T = PO_T_MAX. Area timing orders all thresholds, so
+ * it first spreads [0, inf] over the codes with T / (1 + T), then ranks
+ * them.
  */
 enum POCodeMap {
     PO_CODES_LINEAR,
@@ -121,7 +128,7 @@ typedef struct POMask {
     uint16_t *tile_max;     ///< largest code of each tile
 } POMask;
 
-/** Values of the timing and angle options, shared by polaroverture and polarmask. */
+/** Values of the timing and angle options of polaroverture and polarmask. */
 enum POTiming { PO_TIMING_LINEAR, PO_TIMING_AREA };
 enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
 
@@ -150,7 +157,8 @@ enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
       .unit = "angle" }
 /**
  * Evaluate a start point coordinate, an expression in W and H.
- * @return 0, or an error naming the option if it does not parse or is not finite
+ * @return 0, or an error naming the option if it does not parse or is not
+ *         finite
  */
 int ff_polaroverture_eval_center(void *log_ctx, const char *option,
                                  const char *expr, double w, double h,
@@ -160,23 +168,26 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
  * Parse a curve: a preset name or an expression in theta, W and H.
  * @return 0 or a negative AVERROR code; the error is logged on log_ctx
  */
-int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve, void *log_ctx);
+int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
+                                 void *log_ctx);
 
 /** Sample |f| into both tables of a curve. */
-void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w, double h);
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                   double h);
 
 /**
  * Build the reveal-time map of a curve turning by spin radians.
  * @return 0 or AVERROR(ENOMEM)
  */
-int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve, double spin);
+int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
+                               double spin);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);
 
 /**
  * Area timing: replace each code (of PO_CODES_SPREAD) by the fraction of
- * luma samples whose code is smaller or equal, so that the switched area grows linearly with p and
- * everything has switched at p = 1.
+ * luma samples whose code is smaller or equal, so that the switched area
+ * grows linearly with p and everything has switched at p = 1.
  * masks[0], the luma mask, gives the distribution.
  * @return 0 or AVERROR(ENOMEM)
  */
@@ -191,8 +202,9 @@ int ff_polaroverture_mask_alloc(POMask *m, int width, int height);
 void ff_polaroverture_mask_free(POMask *m);
 
 /** Fill the codes of rows [y0, y1) of an allocated mask. */
-void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
-                                enum POCodeMap map, int y0, int y1);
+void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve,
+                                const POPolarParams *pp, enum POCodeMap map,
+                                int y0, int y1);
 
 /** Fill the code ranges of tile rows [ty0, ty1) from the codes. */
 void ff_polaroverture_mask_tiles(POMask *m, int ty0, int ty1);

@@ -1,5 +1,6 @@
 /*
  * polaroverture: the translational overture transition
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -106,11 +107,11 @@ typedef struct PolarOvertureContext {
     /* timeline, all in the output time base */
     enum Phase phase;
     AVRational progress_step;   ///< p per tick
-    int start_requested;        ///< "start" command: begin at the next main frame
-    int64_t start_pts;          ///< transition start, AV_NOPTS_VALUE until known
+    int start_requested;        ///< "start" command: begin at the next frame
+    int64_t start_pts;          ///< transition start, or AV_NOPTS_VALUE
     int64_t duration_pts;
     int64_t offset_pts;
-    int64_t pass_from;          ///< second frames at or after this relative time pass
+    int64_t pass_from;          ///< second frames from this relative time pass
     int64_t second_first_pts;
     AVFrame *main_pending;      ///< main frame waiting for its output
     AVFrame *main_last;         ///< last main frame, held if main ends early
@@ -200,7 +201,8 @@ static int is_supported_format(const AVPixFmtDescriptor *desc)
     if (depth > 8 && !!(desc->flags & AV_PIX_FMT_FLAG_BE) != AV_HAVE_BIGENDIAN)
         return 0;
     /* one component per plane, nothing packed or shifted */
-    if (av_pix_fmt_count_planes(av_pix_fmt_desc_get_id(desc)) != desc->nb_components)
+    if (av_pix_fmt_count_planes(av_pix_fmt_desc_get_id(desc)) !=
+        desc->nb_components)
         return 0;
     for (int i = 0; i < desc->nb_components; i++) {
         const AVComponentDescriptor *c = &desc->comp[i];
@@ -233,8 +235,8 @@ static int query_formats(const AVFilterContext *ctx,
 static int check_reach(AVFilterContext *ctx, double reach)
 {
     if (!(reach >= REACH_MIN && reach <= REACH_MAX)) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid reach %g: it must be between %g and %g\n",
-               reach, REACH_MIN, REACH_MAX);
+        av_log(ctx, AV_LOG_ERROR, "Invalid reach %g: it must be between %g "
+               "and %g\n", reach, REACH_MIN, REACH_MAX);
         return AVERROR(EINVAL);
     }
     return 0;
@@ -246,16 +248,17 @@ static av_cold int init(AVFilterContext *ctx)
     int ret;
 
     if (s->offset < 0 && s->offset != OFFSET_WAIT) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid offset %g s: it must be >= 0, or -1 to wait "
-               "for the start command\n", s->offset / (double)AV_TIME_BASE);
+        av_log(ctx, AV_LOG_ERROR, "Invalid offset %g s: it must be >= 0, or "
+               "-1 to wait for the start command\n",
+               s->offset / (double)AV_TIME_BASE);
         return AVERROR(EINVAL);
     }
     if ((ret = check_reach(ctx, s->reach)) < 0)
         return ret;
 
     if (s->duration <= 0) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid duration %"PRId64" us: it must be > 0\n",
-               s->duration);
+        av_log(ctx, AV_LOG_ERROR,
+               "Invalid duration %"PRId64" us: it must be > 0\n", s->duration);
         return AVERROR(EINVAL);
     }
     s->start_pts = AV_NOPTS_VALUE;
@@ -312,17 +315,20 @@ typedef struct MaskJob {
     enum POCodeMap codes;
 } MaskJob;
 
-static int mask_rows_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+static int mask_rows_slice(AVFilterContext *ctx, void *arg, int jobnr,
+                           int nb_jobs)
 {
     const MaskJob *job = arg;
     int h = job->mask->height;
 
     ff_polaroverture_mask_rows(job->mask, job->curve, job->pp, job->codes,
-                               ff_slice_pos(h, jobnr, nb_jobs), ff_slice_pos(h, jobnr + 1, nb_jobs));
+                               ff_slice_pos(h, jobnr, nb_jobs),
+                               ff_slice_pos(h, jobnr + 1, nb_jobs));
     return 0;
 }
 
-static int mask_tiles_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+static int mask_tiles_slice(AVFilterContext *ctx, void *arg, int jobnr,
+                            int nb_jobs)
 {
     const MaskJob *job = arg;
     int n = job->mask->tiles_y;
@@ -396,10 +402,11 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         ff_filter_execute(ctx, mask_tiles_slice, &job, NULL,
                           FFMIN(masks[i].tiles_y, nb_jobs));
     }
-    if (has_direction && s->transition == TRANSITION_POLAR && !switches_early(&masks[0]))
-        av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition ends, which "
-               "is a cut: the start point (x0 %g, y0 %g) is too far from the frame for "
-               "reach %g\n", pp.x0, pp.y0, s->reach);
+    if (has_direction && s->transition == TRANSITION_POLAR &&
+        !switches_early(masks))
+        av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition "
+               "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
+               "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
     if (s->timing == PO_TIMING_AREA) {
         ret = ff_polaroverture_area_remap(masks, s->nb_masks);
         if (ret < 0)
@@ -409,7 +416,8 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     ff_polaroverture_spin_free(&spin);
     av_free(curve_tab);
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
-           "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach, s->spin);
+           "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
+           s->spin);
     return 0;
 fail:
     ff_polaroverture_spin_free(&spin);
@@ -432,7 +440,8 @@ fail:
  */
 static AVRational output_time_base(AVFilterContext *ctx)
 {
-    AVRational main_tb = ctx->inputs[0]->time_base, second_tb = ctx->inputs[1]->time_base;
+    AVRational main_tb = ctx->inputs[0]->time_base,
+               second_tb = ctx->inputs[1]->time_base;
     AVRational second_rate = ff_filter_link(ctx->inputs[1])->frame_rate;
     AVRational tb;
 
@@ -441,8 +450,8 @@ static AVRational output_time_base(AVFilterContext *ctx)
     tb = av_gcd_q(main_tb, second_tb, TB_MAX_DEN, (AVRational){ 0, 1 });
     if (tb.num)
         return tb;
-    if (main_tb.den <= TB_MAX_DEN && second_rate.num > 0 && second_rate.den > 0 &&
-        av_cmp_q(av_inv_q(second_rate), main_tb) >= 0)
+    if (main_tb.den <= TB_MAX_DEN && second_rate.num > 0 &&
+        second_rate.den > 0 && av_cmp_q(av_inv_q(second_rate), main_tb) >= 0)
         return main_tb;
     return (AVRational){ 1, TB_FALLBACK_DEN };
 }
@@ -451,11 +460,13 @@ static AVRational output_time_base(AVFilterContext *ctx)
  * The inputs' frame rate; if they differ, the faster one, on whose grid the
  * frames of both stay apart (encoders take 1 / rate as their time base).
  */
-static AVRational output_frame_rate(AVRational main_rate, AVRational second_rate)
+static AVRational output_frame_rate(AVRational main_rate,
+                                    AVRational second_rate)
 {
     if (!av_cmp_q(main_rate, second_rate))
         return main_rate;
-    if (main_rate.num <= 0 || main_rate.den <= 0 || second_rate.num <= 0 || second_rate.den <= 0)
+    if (main_rate.num <= 0 || main_rate.den <= 0 || second_rate.num <= 0 ||
+        second_rate.den <= 0)
         return (AVRational){ 0, 1 };
     return av_cmp_q(main_rate, second_rate) > 0 ? main_rate : second_rate;
 }
@@ -463,15 +474,17 @@ static AVRational output_frame_rate(AVRational main_rate, AVRational second_rate
 /* Largest timestamp distance used: sums of a few of them stay in int64_t. */
 #define MAX_TICKS (INT64_MAX / 8)
 
-/** A duration option in output ticks, or an error if it cannot be represented. */
-static int to_ticks(AVFilterContext *ctx, const char *option, int64_t us, int64_t *ticks)
+/** A duration option in output ticks; an error if they cannot hold it. */
+static int to_ticks(AVFilterContext *ctx, const char *option, int64_t us,
+                    int64_t *ticks)
 {
     AVRational tb = ctx->outputs[0]->time_base;
 
     *ticks = av_rescale_q(us, AV_TIME_BASE_Q, tb);
     if (*ticks < 0 || *ticks > MAX_TICKS) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid %s %g s: in the output time base %d/%d it "
-               "must be at most %g s\n", option, us / (double)AV_TIME_BASE, tb.num, tb.den,
+        av_log(ctx, AV_LOG_ERROR, "Invalid %s %g s: in the output time base "
+               "%d/%d it must be at most %g s\n", option,
+               us / (double)AV_TIME_BASE, tb.num, tb.den,
                (double)MAX_TICKS * tb.num / tb.den);
         return AVERROR(EINVAL);
     }
@@ -488,12 +501,13 @@ static int config_output(AVFilterLink *outlink)
     AVRational main_rate = ff_filter_link(mainlink)->frame_rate;
     AVRational second_rate = ff_filter_link(secondlink)->frame_rate;
     AVRational duration_q;
-    int ret;
+    int simd, ret;
 
     if (mainlink->w != secondlink->w || mainlink->h != secondlink->h) {
-        av_log(ctx, AV_LOG_ERROR, "The main input is %dx%d but the second input is "
-               "%dx%d: both must have the same size (insert a scale filter)\n",
-               mainlink->w, mainlink->h, secondlink->w, secondlink->h);
+        av_log(ctx, AV_LOG_ERROR, "The main input is %dx%d but the second "
+               "input is %dx%d: both must have the same size (insert a scale "
+               "filter)\n", mainlink->w, mainlink->h, secondlink->w,
+               secondlink->h);
         return AVERROR(EINVAL);
     }
 
@@ -501,11 +515,13 @@ static int config_output(AVFilterLink *outlink)
     outlink->h = mainlink->h;
     outlink->time_base = output_time_base(ctx);
     outlink->sample_aspect_ratio = mainlink->sample_aspect_ratio;
-    ff_filter_link(outlink)->frame_rate = output_frame_rate(main_rate, second_rate);
+    ff_filter_link(outlink)->frame_rate =
+        output_frame_rate(main_rate, second_rate);
 
     s->nb_planes = av_pix_fmt_count_planes(outlink->format);
     s->bytes_per_sample = desc->comp[0].depth > 8 ? 2 : 1;
-    s->nb_masks = 1 + ((desc->log2_chroma_w || desc->log2_chroma_h) && s->nb_planes > 2);
+    s->nb_masks =
+        1 + ((desc->log2_chroma_w || desc->log2_chroma_h) && s->nb_planes > 2);
     for (int p = 0; p < s->nb_planes; p++)
         s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
@@ -515,26 +531,30 @@ static int config_output(AVFilterLink *outlink)
         return ret;
     for (int i = 0; i < s->nb_masks; i++) {
         av_freep(&s->tile_weight[i]);
-        s->tile_weight[i] = av_malloc_array((size_t)s->masks[i].tiles_x * s->masks[i].tiles_y,
-                                            sizeof(*s->tile_weight[i]));
+        s->tile_weight[i] =
+            av_malloc_array((size_t)s->masks[i].tiles_x * s->masks[i].tiles_y,
+                            sizeof(*s->tile_weight[i]));
         if (!s->tile_weight[i])
             return AVERROR(ENOMEM);
     }
 
     /* p advances by time_base / duration per tick; kept as a fraction so
      * that p = k / n is exact, as the paper's frames need */
-    av_reduce(&duration_q.num, &duration_q.den, s->duration, AV_TIME_BASE, INT_MAX);
+    av_reduce(&duration_q.num, &duration_q.den, s->duration, AV_TIME_BASE,
+              INT_MAX);
     s->progress_step = av_div_q(outlink->time_base, duration_q);
     if ((ret = to_ticks(ctx, "duration", s->duration, &s->duration_pts)) < 0 ||
-        (ret = to_ticks(ctx, "offset", FFMAX(s->offset, 0), &s->offset_pts)) < 0)
+        (ret = to_ticks(ctx, "offset", FFMAX(s->offset, 0),
+                        &s->offset_pts)) < 0)
         return ret;
     s->pass_from = s->duration_pts;
 
-    av_log(ctx, AV_LOG_VERBOSE, "%dx%d %s, time base %d/%d, %s kernels, %d slice threads\n",
-           outlink->w, outlink->h, av_get_pix_fmt_name(outlink->format),
-           outlink->time_base.num, outlink->time_base.den,
-           s->dsp.select_codes == select_codes_8_c ||
-           s->dsp.select_codes == select_codes_16_c ? "C" : "SIMD",
+    simd = s->dsp.select_codes != select_codes_8_c &&
+           s->dsp.select_codes != select_codes_16_c;
+    av_log(ctx, AV_LOG_VERBOSE, "%dx%d %s, time base %d/%d, %s kernels, "
+           "%d slice threads\n", outlink->w, outlink->h,
+           av_get_pix_fmt_name(outlink->format), outlink->time_base.num,
+           outlink->time_base.den, simd ? "SIMD" : "C",
            ff_filter_get_nb_threads(ctx));
     return 0;
 }
@@ -544,7 +564,8 @@ static double ease(int easing, double p)
     switch (easing) {
     case EASING_IN:    return p * p * p;
     case EASING_OUT:   return 1 - (1 - p) * (1 - p) * (1 - p);
-    case EASING_INOUT: return p < 0.5 ? 4 * p * p * p : 1 - 4 * (1 - p) * (1 - p) * (1 - p);
+    case EASING_INOUT: return p < 0.5 ? 4 * p * p * p
+                                      : 1 - 4 * (1 - p) * (1 - p) * (1 - p);
     default:           return p;
     }
 }
@@ -557,8 +578,9 @@ static void classify_hard(PolarOvertureContext *s)
     for (int i = 0; i < s->nb_masks; i++) {
         const POMask *m = &s->masks[i];
         for (int k = 0; k < m->tiles_x * m->tiles_y; k++)
-            s->tile_weight[i][k] = m->tile_max[k] <  s->hard_cut ? below :
-                                   m->tile_min[k] >= s->hard_cut ? PO_WEIGHT_ONE - below : -1;
+            s->tile_weight[i][k] =
+                m->tile_max[k] <  s->hard_cut ? below :
+                m->tile_min[k] >= s->hard_cut ? PO_WEIGHT_ONE - below : -1;
     }
 }
 
@@ -578,8 +600,9 @@ static void set_soft(PolarOvertureContext *s, double q)
         const POMask *m = &s->masks[i];
         const int32_t none = r->invert ? PO_WEIGHT_ONE : 0;
         for (int k = 0; k < m->tiles_x * m->tiles_y; k++)
-            s->tile_weight[i][k] = m->tile_min[k] >= r->k ? none :
-                                   m->tile_max[k] <= r->k - (int)r->d ? PO_WEIGHT_ONE - none : -1;
+            s->tile_weight[i][k] =
+                m->tile_min[k] >= r->k              ? none :
+                m->tile_max[k] <= r->k - (int)r->d ? PO_WEIGHT_ONE - none : -1;
     }
 }
 
@@ -610,7 +633,8 @@ static void set_progress(PolarOvertureContext *s, int64_t t)
         if (s->easing != EASING_LINEAR)
             code = floor(ease(s->easing, s->invert ? 1 - p : p) * PO_CODE_ONE);
         else if (s->invert)
-            code = PO_CODE_ONE - av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_UP);
+            code = PO_CODE_ONE -
+                   av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_UP);
         else
             code = av_rescale_rnd(t, num, s->progress_step.den, AV_ROUND_DOWN);
         s->hard_cut  = av_clip64(code + 1, 0, PO_NB_CODES);
@@ -645,9 +669,11 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
             const uint8_t *a = td->a->data[p] + y * td->a->linesize[p];
             const uint8_t *b = td->b->data[p] + y * td->b->linesize[p];
             const uint16_t *codes = m->codes + (size_t)y * m->width;
-            const int32_t *row_weight = tile_weight + (y / PO_TILE_H) * m->tiles_x;
+            const int32_t *row_weight =
+                tile_weight + (y / PO_TILE_H) * m->tiles_x;
 
-            /* runs of tiles of one class: copies, uniform blends, or per sample */
+            /* runs of tiles of one class: copies, uniform blends or per
+             * sample */
             for (int tx = 0; tx < m->tiles_x;) {
                 int32_t w = row_weight[tx];
                 int end = tx + 1, x0, n;
@@ -656,20 +682,21 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
                     end++;
                 x0 = tx * PO_TILE_W;
                 n  = FFMIN(end * PO_TILE_W, m->width) - x0;
-                if (w == 0)
+                if (!w)
                     memcpy(dst + x0 * bps, a + x0 * bps, n * bps);
                 else if (w == PO_WEIGHT_ONE)
                     memcpy(dst + x0 * bps, b + x0 * bps, n * bps);
                 else if (w < 0 && s->hard)
-                    s->dsp.select_codes(dst + x0 * bps, (s->hard_swap ? b : a) + x0 * bps,
+                    s->dsp.select_codes(dst + x0 * bps,
+                                        (s->hard_swap ? b : a) + x0 * bps,
                                         (s->hard_swap ? a : b) + x0 * bps,
                                         codes + x0, s->hard_cut, n);
                 else if (w < 0)
-                    s->dsp.blend_ramp(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
-                                      codes + x0, &s->ramp, n);
+                    s->dsp.blend_ramp(dst + x0 * bps, a + x0 * bps,
+                                      b + x0 * bps, codes + x0, &s->ramp, n);
                 else
-                    s->dsp.blend_uniform(dst + x0 * bps, a + x0 * bps, b + x0 * bps,
-                                         w, n);
+                    s->dsp.blend_uniform(dst + x0 * bps, a + x0 * bps,
+                                         b + x0 * bps, w, n);
                 tx = end;
             }
         }
@@ -680,7 +707,8 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 /** A timestamp of input 'in' in the output time base. */
 static int64_t to_out(AVFilterContext *ctx, int in, int64_t ts)
 {
-    return av_rescale_q(ts, ctx->inputs[in]->time_base, ctx->outputs[0]->time_base);
+    return av_rescale_q(ts, ctx->inputs[in]->time_base,
+                        ctx->outputs[0]->time_base);
 }
 
 static double seconds(AVFilterContext *ctx, int64_t ts)
@@ -697,7 +725,8 @@ static int64_t frame_step(AVFilterContext *ctx, int in)
     if (s->last_in_duration[in] > 0)
         return s->last_in_duration[in];
     if (rate.num > 0 && rate.den > 0)
-        return FFMAX(1, av_rescale_q(1, av_inv_q(rate), ctx->outputs[0]->time_base));
+        return FFMAX(1, av_rescale_q(1, av_inv_q(rate),
+                                     ctx->outputs[0]->time_base));
     return 1;
 }
 
@@ -721,27 +750,31 @@ static void follow_on(AVFilterContext *ctx, int in, AVFrame *f)
          * mid-stream starts later, and this instance knows nothing of the
          * timeline its predecessor ran */
         if (s->align == ALIGN_START && seconds(ctx, f->pts) >= JUMP_MIN_SECONDS)
-            av_log(ctx, AV_LOG_WARNING, "The %s input starts at %.3f s. If ffmpeg "
-                   "reconfigured the filter graph because an input changed size or "
-                   "format, the transition's timeline starts over here: keep the "
-                   "inputs constant with -reinit_filter 0 and scale,format filters "
-                   "before this one\n", name, seconds(ctx, f->pts));
+            av_log(ctx, AV_LOG_WARNING, "The %s input starts at %.3f s. If "
+                   "ffmpeg reconfigured the filter graph because an input "
+                   "changed size or format, the transition's timeline starts "
+                   "over here: keep the inputs constant with -reinit_filter 0 "
+                   "and scale,format filters before this one\n", name,
+                   seconds(ctx, f->pts));
     } else {
         step = frame_step(ctx, in);
         gap  = f->pts - last;
         if (gap <= 0) {
-            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps go back by %.3f s at "
-                   "%.3f s; its frames are moved on to follow the previous one\n",
-                   name, seconds(ctx, step - gap), seconds(ctx, last));
+            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps go back by "
+                   "%.3f s at %.3f s; its frames are moved on to follow the "
+                   "previous one\n", name, seconds(ctx, step - gap),
+                   seconds(ctx, last));
             s->in_shift[in] += last + step - f->pts;
             f->pts = last + step;
         } else if (gap > step * JUMP_MIN_FRAMES &&
                    seconds(ctx, gap) > JUMP_MIN_SECONDS) {
-            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps jump forward by "
-                   "%.3f s at %.3f s%s\n", name, seconds(ctx, gap - step), seconds(ctx, last),
+            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps jump "
+                   "forward by %.3f s at %.3f s%s\n", name,
+                   seconds(ctx, gap - step), seconds(ctx, last),
                    in || s->phase == PHASE_AFTER ? "" :
                    "; the jump does not count as time of the transition");
-            if (!in && s->phase != PHASE_AFTER && s->start_pts != AV_NOPTS_VALUE)
+            if (!in && s->phase != PHASE_AFTER &&
+                s->start_pts != AV_NOPTS_VALUE)
                 s->start_pts += gap - step;
         }
     }
@@ -760,20 +793,23 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
     int64_t in_pts;
 
     if (f->pts == AV_NOPTS_VALUE) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input has a frame without timestamp\n", name);
+        av_log(ctx, AV_LOG_ERROR,
+               "The %s input has a frame without timestamp\n", name);
         return AVERROR(EINVAL);
     }
     if (f->width != outlink->w || f->height != outlink->h) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input changed size from %dx%d to %dx%d "
-               "mid-stream; insert a scale filter to keep it constant\n",
+        av_log(ctx, AV_LOG_ERROR, "The %s input changed size from %dx%d to "
+               "%dx%d mid-stream; insert a scale filter to keep it constant\n",
                name, outlink->w, outlink->h, f->width, f->height);
         return AVERROR(EINVAL);
     }
     /* the masks and kernels are laid out for the configured format */
     if (f->format != outlink->format) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input changed pixel format from %s to %s "
-               "mid-stream; convert it before this filter (scale,format=%s) to keep it constant\n",
-               name, av_get_pix_fmt_name(outlink->format), av_get_pix_fmt_name(f->format),
+        av_log(ctx, AV_LOG_ERROR, "The %s input changed pixel format from %s "
+               "to %s mid-stream; convert it before this filter "
+               "(scale,format=%s) to keep it constant\n",
+               name, av_get_pix_fmt_name(outlink->format),
+               av_get_pix_fmt_name(f->format),
                av_get_pix_fmt_name(outlink->format));
         return AVERROR(EINVAL);
     }
@@ -781,16 +817,18 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
     f->pts = to_out(ctx, in, f->pts);
     f->duration = to_out(ctx, in, f->duration);
     if (f->pts < -MAX_TICKS || f->pts > MAX_TICKS) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp (%"PRId64" in %d/%d) "
-               "too large for the output time base\n", name, in_pts,
-               ctx->inputs[in]->time_base.num, ctx->inputs[in]->time_base.den);
+        av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp "
+               "(%"PRId64" in %d/%d) too large for the output time base\n",
+               name, in_pts, ctx->inputs[in]->time_base.num,
+               ctx->inputs[in]->time_base.den);
         return AVERROR(EINVAL);
     }
     follow_on(ctx, in, f);
     return 0;
 }
 
-static void check_props(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b)
+static void check_props(AVFilterContext *ctx, const AVFrame *a,
+                        const AVFrame *b)
 {
     PolarOvertureContext *s = ctx->priv;
 
@@ -799,18 +837,21 @@ static void check_props(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b
     s->props_checked = 1;
     if (a->color_range != b->color_range || a->colorspace != b->colorspace ||
         av_cmp_q(a->sample_aspect_ratio, b->sample_aspect_ratio))
-        av_log(ctx, AV_LOG_WARNING, "The inputs differ in colour range (%s/%s), "
-               "colour space (%s/%s) or sample aspect ratio (%d:%d/%d:%d); the output "
-               "has the main input's\n",
-               av_color_range_name(a->color_range), av_color_range_name(b->color_range),
-               av_color_space_name(a->colorspace), av_color_space_name(b->colorspace),
+        av_log(ctx, AV_LOG_WARNING, "The inputs differ in color range "
+               "(%s/%s), color space (%s/%s) or sample aspect ratio "
+               "(%d:%d/%d:%d); the output has the main input's\n",
+               av_color_range_name(a->color_range),
+               av_color_range_name(b->color_range),
+               av_color_space_name(a->colorspace),
+               av_color_space_name(b->colorspace),
                a->sample_aspect_ratio.num, a->sample_aspect_ratio.den,
                b->sample_aspect_ratio.num, b->sample_aspect_ratio.den);
 }
 
 /** Output a blend of a and b at time t of the transition, stamped pts. */
-static int output_blend(AVFilterContext *ctx, const AVFrame *a, const AVFrame *b,
-                        int64_t t, int64_t pts, int64_t duration)
+static int output_blend(AVFilterContext *ctx, const AVFrame *a,
+                        const AVFrame *b, int64_t t, int64_t pts,
+                        int64_t duration)
 {
     PolarOvertureContext *s = ctx->priv;
     AVFilterLink *outlink = ctx->outputs[0];
@@ -854,7 +895,8 @@ static void check_second_eof(AVFilterContext *ctx)
     int64_t pts;
     int status;
 
-    if (!s->second_eof && ff_inlink_acknowledge_status(ctx->inputs[1], &status, &pts)) {
+    if (!s->second_eof &&
+        ff_inlink_acknowledge_status(ctx->inputs[1], &status, &pts)) {
         s->second_eof = 1;
         s->second_eof_pts = to_out(ctx, 1, pts) + s->in_shift[1];
     }
@@ -919,7 +961,8 @@ static int next_second(AVFilterContext *ctx)
     int ret;
 
     if (!s->second_eof) {
-        if ((ret = consume_second(ctx)) != 0)
+        ret = consume_second(ctx);
+        if (ret)
             return ret;
         check_second_eof(ctx);
     }
@@ -950,10 +993,10 @@ static int wait_second(AVFilterContext *ctx, int64_t pts)
             double span = seconds(ctx, to_out(ctx, 1, last->pts - first->pts));
 
             if (span > QUEUE_WARN_SECONDS) {
-                av_log(ctx, AV_LOG_WARNING, "%zu frames (%.1f s) of the second input are "
-                       "queued for the transition and the queue grows with the wait; "
-                       "for a live feed or a copy of the main input use align=pts\n",
-                       queued, span);
+                av_log(ctx, AV_LOG_WARNING, "%zu frames (%.1f s) of the "
+                       "second input are queued for the transition and the "
+                       "queue grows with the wait; for a live feed or a copy "
+                       "of the main input use align=pts\n", queued, span);
                 s->queue_warned = 1;
             }
         }
@@ -967,13 +1010,14 @@ static int wait_second(AVFilterContext *ctx, int64_t pts)
 
         if (s->second_cur && ahead > 0) {
             /* frames ahead of main wait for it, within bounds */
-            if (seconds(ctx, to_out(ctx, 1, last->pts) + s->in_shift[1] - pts) <=
-                QUEUE_WARN_SECONDS)
+            int64_t lead = to_out(ctx, 1, last->pts) + s->in_shift[1] - pts;
+            if (seconds(ctx, lead) <= QUEUE_WARN_SECONDS)
                 return 0;
             if (!s->queue_warned)
-                av_log(ctx, AV_LOG_WARNING, "The second input runs more than %d s ahead "
-                       "of the main input; align=pts pairs them by timestamp, so its "
-                       "early frames are dropped\n", QUEUE_WARN_SECONDS);
+                av_log(ctx, AV_LOG_WARNING, "The second input runs more than "
+                       "%d s ahead of the main input; align=pts pairs them by "
+                       "timestamp, so its early frames are dropped\n",
+                       QUEUE_WARN_SECONDS);
             s->queue_warned = 1;
         }
         if ((ret = consume_second(ctx)) < 0)
@@ -1088,7 +1132,8 @@ static int activate_main_ended(AVFilterContext *ctx)
         return enter_after(ctx);
     s->phase = PHASE_TRANSITION;
 
-    if (s->second_cur && s->start_pts + second_time(s, s->second_cur->pts) > s->last_out_pts) {
+    if (s->second_cur &&
+        s->start_pts + second_time(s, s->second_cur->pts) > s->last_out_pts) {
         t = second_time(s, s->second_cur->pts);
         duration = s->second_cur->duration;
     } else {
@@ -1100,7 +1145,8 @@ static int activate_main_ended(AVFilterContext *ctx)
         if (ret != AVERROR_EOF)
             return ret;
         if (!s->second_cur) {
-            av_log(ctx, AV_LOG_WARNING, "The second input ended without any frame\n");
+            av_log(ctx, AV_LOG_WARNING,
+                   "The second input ended without any frame\n");
             ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
             return 0;
         }
@@ -1110,14 +1156,16 @@ static int activate_main_ended(AVFilterContext *ctx)
             return enter_after(ctx);
         duration = hold_step(ctx);
         t = s->last_out_pts - s->start_pts + duration;
-        ret = output_blend(ctx, s->main_last, s->second_cur, t, s->start_pts + t, duration);
+        ret = output_blend(ctx, s->main_last, s->second_cur, t,
+                           s->start_pts + t, duration);
         ff_filter_set_ready(ctx, 100);
         return ret;
     }
 
     if (t >= s->duration_pts)
         return enter_after(ctx);
-    ret = output_blend(ctx, s->main_last, s->second_cur, t, s->start_pts + t, duration);
+    ret = output_blend(ctx, s->main_last, s->second_cur, t, s->start_pts + t,
+                       duration);
     ff_filter_set_ready(ctx, 100);
     return ret;
 }
@@ -1142,7 +1190,8 @@ static int activate(AVFilterContext *ctx)
             return ret;
         if (ret > 0 && (ret = take_frame(ctx, 0, s->main_pending)) < 0)
             return ret;
-        if (!s->main_pending && ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
+        if (!s->main_pending &&
+            ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
             s->main_eof = 1;
             s->main_eof_pts = to_out(ctx, 0, pts) + s->in_shift[0];
         }
@@ -1176,7 +1225,8 @@ static int activate(AVFilterContext *ctx)
         /* at the end, only up to the frame before the second takes over */
         ret = sync_second(ctx, FFMIN(t, s->pass_from - 1));
         if (ret == AVERROR_EOF) {
-            av_log(ctx, AV_LOG_WARNING, "The second input ended without any frame\n");
+            av_log(ctx, AV_LOG_WARNING,
+                   "The second input ended without any frame\n");
             ff_outlink_set_status(outlink, AVERROR_EOF, frame->pts);
             return 0;
         }
@@ -1192,7 +1242,8 @@ static int activate(AVFilterContext *ctx)
             return enter_after(ctx);
         }
 
-        ret = output_blend(ctx, frame, s->second_cur, t, frame->pts, frame->duration);
+        ret = output_blend(ctx, frame, s->second_cur, t, frame->pts,
+                           frame->duration);
         av_frame_free(&s->main_last);
         s->main_last = frame;
         s->main_pending = NULL;
@@ -1207,7 +1258,8 @@ static int activate(AVFilterContext *ctx)
     return FFERROR_NOT_READY;
 }
 
-#define LIVE_COMMANDS "curve, x0, y0, reach, softness, easing, invert, spin and start"
+#define LIVE_COMMANDS \
+    "curve, x0, y0, reach, softness, easing, invert, spin and start"
 
 /** Options a command may change, saved so that a refused value is undone. */
 typedef struct LiveOptions {
@@ -1256,11 +1308,15 @@ static void restore_live(PolarOvertureContext *s, LiveOptions *o)
     free_live(o);
 }
 
-/** Whether a change of the option needs new masks; the others only move
- *  the edge, which every frame sets up anyway. */
+/**
+ * Whether a change of the option needs new masks; the others only move the
+ * edge, which every frame sets up anyway.
+ */
 static int changes_geometry(const char *option)
 {
-    static const char *const geometry[] = { "curve", "x0", "y0", "reach", "spin" };
+    static const char *const geometry[] = {
+        "curve", "x0", "y0", "reach", "spin"
+    };
 
     for (int i = 0; i < FF_ARRAY_ELEMS(geometry); i++)
         if (!strcmp(option, geometry[i]))
@@ -1268,8 +1324,10 @@ static int changes_geometry(const char *option)
     return 0;
 }
 
-/** Parse the curve and, once configured, build its masks; the context
- *  changes only on success. */
+/**
+ * Parse the curve and, once configured, build its masks; the context
+ * changes only on success.
+ */
 static int apply_geometry(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
@@ -1295,8 +1353,8 @@ static int apply_geometry(AVFilterContext *ctx)
     return 0;
 }
 
-static int process_command(AVFilterContext *ctx, const char *cmd, const char *args,
-                           char *res, int res_len, int flags)
+static int process_command(AVFilterContext *ctx, const char *cmd,
+                           const char *args, char *res, int res_len, int flags)
 {
     PolarOvertureContext *s = ctx->priv;
     LiveOptions saved;
@@ -1305,8 +1363,8 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
 
     if (!strcmp(cmd, "start")) {
         if (s->phase != PHASE_BEFORE) {
-            av_log(ctx, AV_LOG_ERROR,
-                   "Command 'start' refused: the transition has already begun\n");
+            av_log(ctx, AV_LOG_ERROR, "Command 'start' refused: the "
+                   "transition has already begun\n");
             return AVERROR(EINVAL);
         }
         s->start_requested = 1;
@@ -1315,9 +1373,10 @@ static int process_command(AVFilterContext *ctx, const char *cmd, const char *ar
 
     opt = av_opt_find(s, cmd, NULL, 0, 0);
     if (!opt || !(opt->flags & AV_OPT_FLAG_RUNTIME_PARAM)) {
-        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands are "
-               LIVE_COMMANDS "\n", cmd, args ? args : "",
-               opt ? "this option cannot change at run time" : "no such command");
+        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands "
+               "are " LIVE_COMMANDS "\n", cmd, args ? args : "",
+               opt ? "this option cannot change at run time"
+                   : "no such command");
         return AVERROR(ENOSYS);
     }
 

@@ -1,5 +1,6 @@
 /*
  * polaroverture: C reference kernels
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -27,11 +28,13 @@
 #include "libavutil/attributes.h"
 #include "polaroverture.h"
 
-#define PO_MIX(a, b, w) \
-    (((a) * (PO_WEIGHT_ONE - (w)) + (b) * (w) + PO_WEIGHT_ONE / 2) >> PO_WEIGHT_BITS)
+#define PO_MIX(a, b, w)                                                        \
+    (((a) * (PO_WEIGHT_ONE - (w)) + (b) * (w) + PO_WEIGHT_ONE / 2) >>          \
+     PO_WEIGHT_BITS)
 
 static void blend_ramp_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                           const uint16_t *codes, const PORamp *ramp, ptrdiff_t width)
+                           const uint16_t *codes, const PORamp *ramp,
+                           ptrdiff_t width)
 {
     for (int x = 0; x < width; x++) {
         unsigned w = ff_polaroverture_ramp_weight(ramp, codes[x]);
@@ -40,7 +43,8 @@ static void blend_ramp_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
 }
 
 static void blend_ramp_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                            const uint16_t *codes, const PORamp *ramp, ptrdiff_t width)
+                            const uint16_t *codes, const PORamp *ramp,
+                            ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
@@ -58,8 +62,9 @@ static void blend_uniform_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
         dst[x] = PO_MIX(a[x], b[x], weight);
 }
 
-static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                               unsigned weight, ptrdiff_t width)
+static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa,
+                               const uint8_t *bb, unsigned weight,
+                               ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
@@ -69,14 +74,16 @@ static void blend_uniform_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *
 }
 
 static void select_codes_8_c(uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                             const uint16_t *codes, unsigned cut, ptrdiff_t width)
+                             const uint16_t *codes, unsigned cut,
+                             ptrdiff_t width)
 {
     for (int x = 0; x < width; x++)
         dst[x] = codes[x] < cut ? b[x] : a[x];
 }
 
-static void select_codes_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *bb,
-                              const uint16_t *codes, unsigned cut, ptrdiff_t width)
+static void select_codes_16_c(uint8_t *ddst, const uint8_t *aa,
+                              const uint8_t *bb, const uint16_t *codes,
+                              unsigned cut, ptrdiff_t width)
 {
     uint16_t *dst = (uint16_t *)ddst;
     const uint16_t *a = (const uint16_t *)aa, *b = (const uint16_t *)bb;
@@ -85,8 +92,8 @@ static void select_codes_16_c(uint8_t *ddst, const uint8_t *aa, const uint8_t *b
         dst[x] = codes[x] < cut ? b[x] : a[x];
 }
 
-static av_unused void ff_polaroverture_dsp_init(PolarOvertureDSPContext *dsp,
-                                                int depth)
+static av_cold av_unused void
+ff_polaroverture_dsp_init(PolarOvertureDSPContext *dsp, int depth)
 {
     if (depth > 8) {
         dsp->blend_ramp    = blend_ramp_16_c;

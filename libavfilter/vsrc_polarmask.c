@@ -1,5 +1,6 @@
 /*
  * polarmask: the threshold map of polaroverture as a video source
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -58,17 +59,27 @@ typedef struct PolarMaskContext {
 #define FLAGS (AV_OPT_FLAG_FILTERING_PARAM | AV_OPT_FLAG_VIDEO_PARAM)
 
 static const AVOption polarmask_options[] = {
-    { "size", "frame size", OFFSET(w), AV_OPT_TYPE_IMAGE_SIZE, { .str = "1920x1080" }, 0, 0, FLAGS },
-    { "s",    "frame size", OFFSET(w), AV_OPT_TYPE_IMAGE_SIZE, { .str = "1920x1080" }, 0, 0, FLAGS },
-    { "rate", "frame rate", OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
-    { "r",    "frame rate", OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
-    { "duration", "length of the output; negative: no end", OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
-    { "d",        "length of the output; negative: no end", OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
-    { "curve", "polar curve f(theta): an expression in theta, W, H, or a preset of polaroverture",
+    { "size", "frame size",
+      OFFSET(w), AV_OPT_TYPE_IMAGE_SIZE, { .str = "1920x1080" }, 0, 0, FLAGS },
+    { "s", "frame size",
+      OFFSET(w), AV_OPT_TYPE_IMAGE_SIZE, { .str = "1920x1080" }, 0, 0, FLAGS },
+    { "rate", "frame rate",
+      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
+    { "r", "frame rate",
+      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
+    { "duration", "length of the output; negative: no end",
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
+    { "d", "length of the output; negative: no end",
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
+    { "curve", "polar curve f(theta): an expression in theta, W, H, or a "
+               "preset of polaroverture",
       OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, FLAGS },
-    { "x0", "start point column, expression in W, H", OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, FLAGS },
-    { "y0", "start point row, expression in W, H", OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, FLAGS },
-    { "reach", "curve scale: R = reach * max(W, H)", OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, FLAGS },
+    { "x0", "start point column, expression in W, H",
+      OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, FLAGS },
+    { "y0", "start point row, expression in W, H",
+      OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, FLAGS },
+    { "reach", "curve scale: R = reach * max(W, H)",
+      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, FLAGS },
     PO_TIMING_OPTION(OFFSET(timing), FLAGS),
     PO_ANGLE_OPTION(OFFSET(angle), FLAGS),
     { NULL }
@@ -110,18 +121,20 @@ static int config_output(AVFilterLink *outlink)
     s->end_pts = s->duration < 0 ? INT64_MAX :
                  av_rescale_q(s->duration, AV_TIME_BASE_Q, outlink->time_base);
 
-    ret = ff_polaroverture_eval_center(ctx, "x0", s->x0_str, s->w, s->h, &pp.x0);
+    ret = ff_polaroverture_eval_center(ctx, "x0", s->x0_str, s->w, s->h,
+                                       &pp.x0);
     if (ret < 0)
         return ret;
-    ret = ff_polaroverture_eval_center(ctx, "y0", s->y0_str, s->w, s->h, &pp.y0);
+    ret = ff_polaroverture_eval_center(ctx, "y0", s->y0_str, s->w, s->h,
+                                       &pp.y0);
     if (ret < 0)
         return ret;
     curve = av_malloc(sizeof(*curve));
     if (curve)
         ret = ff_polaroverture_mask_alloc(&mask, s->w, s->h);
     if (!curve || ret < 0) {
-        av_log(ctx, AV_LOG_ERROR, "Cannot allocate the %dx%d mask: out of memory\n",
-               s->w, s->h);
+        av_log(ctx, AV_LOG_ERROR,
+               "Cannot allocate the %dx%d mask: out of memory\n", s->w, s->h);
         ret = AVERROR(ENOMEM);
         goto end;
     }
@@ -146,7 +159,8 @@ static int config_output(AVFilterLink *outlink)
         uint16_t *row = (uint16_t *)(s->map->data[0] + y * s->map->linesize[0]);
         for (int x = 0; x < s->w; x++) {
             unsigned c = mask.codes[(size_t)y * s->w + x];
-            row[x] = c >= PO_CODE_ONE ? 65535 : (c * 65535 + PO_CODE_ONE / 2) / PO_CODE_ONE;
+            row[x] = c >= PO_CODE_ONE ? 65535 :
+                     (c * 65535 + PO_CODE_ONE / 2) / PO_CODE_ONE;
         }
     }
     ret = 0;

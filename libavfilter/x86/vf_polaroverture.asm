@@ -1,5 +1,6 @@
 ;*****************************************************************************
 ;* x86-optimized pixel kernels for the polaroverture filter
+;* Copyright (c) 2026 the polaroverture developers
 ;*
 ;* This file is part of FFmpeg.
 ;*
@@ -87,11 +88,12 @@ SECTION .text
 ; a hard edge: dst[x] = codes[x] < cut ? b[x] : a[x]
 ; %1: 8 or 16 bits per sample
 %macro SELECT_CODES 1
-cglobal polaroverture_select_codes_%1, 6, 10, 5, dst, a, b, codes, cut, width, x, t0, t1, t2
+cglobal polaroverture_select_codes_%1, 6, 10, 5, dst, a, b, codes, cut, width, \
+                                               x, t0, t1, t2
 %if %1 == 8
     %define step mmsize
 %else
-    %define step mmsize / 2
+    %define step (mmsize / 2)
 %endif
     ; only mixed tiles come here, so 1 <= cut <= 65535 and "code < cut" is
     ; "code saturated minus (cut - 1) is zero"
@@ -193,7 +195,8 @@ SELECT_CODES 16
 ; one weight for the whole row, 0 < weight < 2^15
 ; %1: 8 or 16 bits per sample
 %macro BLEND_UNIFORM 1
-cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, x, t0, t1, t2
+cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
+                                                x, t0, t1, t2
 %if %1 == 8
     %define step 16
     mov          t0d, 32767
@@ -243,7 +246,8 @@ cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, x, t
 ; a soft edge: dst[x] = A and B mixed by the ramp's weight of codes[x]
 ; %1: 8 or 16 bits per sample
 %macro BLEND_RAMP 1
-cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, x, t0, t1, t2
+cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
+                                             x, t0, t1, t2
     vpbroadcastd  m8, [rampq]
     vpbroadcastd  m9, [rampq + 4]
     vpbroadcastd m10, [rampq + 8]

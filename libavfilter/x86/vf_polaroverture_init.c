@@ -1,5 +1,6 @@
 /*
  * polaroverture: x86 SIMD kernel selection (SSE2, AVX2)
+ * Copyright (c) 2026 the polaroverture developers
  *
  * This file is part of FFmpeg.
  *
@@ -27,20 +28,26 @@
 #include "libavutil/x86/cpu.h"
 #include "libavfilter/polaroverture.h"
 
-#define SELECT_CODES(bits, opt)                                                  \
-void ff_polaroverture_select_codes_##bits##_##opt(uint8_t *dst, const uint8_t *a, \
-                                                  const uint8_t *b,              \
-                                                  const uint16_t *codes,         \
-                                                  unsigned cut, ptrdiff_t width);
-#define BLEND_UNIFORM(bits, opt)                                                 \
-void ff_polaroverture_blend_uniform_##bits##_##opt(uint8_t *dst, const uint8_t *a, \
-                                                   const uint8_t *b,             \
-                                                   unsigned weight, ptrdiff_t width);
-#define BLEND_RAMP(bits, opt)                                                    \
-void ff_polaroverture_blend_ramp_##bits##_##opt(uint8_t *dst, const uint8_t *a,  \
-                                                const uint8_t *b,                \
-                                                const uint16_t *codes,           \
-                                                const PORamp *ramp, ptrdiff_t width);
+#define SELECT_CODES(bits, opt)                                             \
+void ff_polaroverture_select_codes_##bits##_##opt(uint8_t *dst,             \
+                                                  const uint8_t *a,         \
+                                                  const uint8_t *b,         \
+                                                  const uint16_t *codes,    \
+                                                  unsigned cut,             \
+                                                  ptrdiff_t width);
+#define BLEND_UNIFORM(bits, opt)                                            \
+void ff_polaroverture_blend_uniform_##bits##_##opt(uint8_t *dst,            \
+                                                   const uint8_t *a,        \
+                                                   const uint8_t *b,        \
+                                                   unsigned weight,         \
+                                                   ptrdiff_t width);
+#define BLEND_RAMP(bits, opt)                                               \
+void ff_polaroverture_blend_ramp_##bits##_##opt(uint8_t *dst,               \
+                                                const uint8_t *a,           \
+                                                const uint8_t *b,           \
+                                                const uint16_t *codes,      \
+                                                const PORamp *ramp,         \
+                                                ptrdiff_t width);
 
 SELECT_CODES(8, sse2)
 SELECT_CODES(16, sse2)
@@ -51,7 +58,8 @@ BLEND_UNIFORM(16, avx2)
 BLEND_RAMP(8, avx2)
 BLEND_RAMP(16, avx2)
 
-av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp, int depth)
+av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
+                                           int depth)
 {
 #if ARCH_X86_64
     int cpu_flags = av_get_cpu_flags();

@@ -1,4 +1,6 @@
 /*
+ * Copyright (c) 2026 the polaroverture developers
+ *
  * This file is part of FFmpeg.
  *
  * FFmpeg is free software; you can redistribute it and/or modify
@@ -49,16 +51,18 @@ static void randomize_codes(uint16_t *codes, int around)
 /* a row of random width at a random misalignment; then the whole buffers,
  * past the row too, must match, so a kernel writing beyond it fails */
 #define CHECK_ROWS(param)                                                   \
-    for (int i = 0; i < 16; i++) {                                                \
-        int width = i ? 1 + rnd() % MAX_WIDTH : MAX_WIDTH;                        \
-        int shift = rnd() % (MAX_SHIFT + 1), off = shift * bps;                   \
-                                                                                  \
-        memset(dst_ref, 0x5A, BUF_SIZE);                                          \
-        memset(dst_new, 0x5A, BUF_SIZE);                                          \
-        call_ref(dst_ref + off, a + off, b + off, codes + shift, param, width);  \
-        call_new(dst_new + off, a + off, b + off, codes + shift, param, width);  \
-        if (memcmp(dst_ref, dst_new, BUF_SIZE))                                   \
-            fail();                                                               \
+    for (int i = 0; i < 16; i++) {                                          \
+        int width = i ? 1 + rnd() % MAX_WIDTH : MAX_WIDTH;                  \
+        int shift = rnd() % (MAX_SHIFT + 1), off = shift * bps;             \
+                                                                            \
+        memset(dst_ref, 0x5A, BUF_SIZE);                                    \
+        memset(dst_new, 0x5A, BUF_SIZE);                                    \
+        call_ref(dst_ref + off, a + off, b + off, codes + shift, param,     \
+                 width);                                                    \
+        call_new(dst_new + off, a + off, b + off, codes + shift, param,     \
+                 width);                                                    \
+        if (memcmp(dst_ref, dst_new, BUF_SIZE))                             \
+            fail();                                                         \
     }
 
 static void check_polaroverture(int depth)
@@ -86,14 +90,18 @@ static void check_polaroverture(int depth)
         bench_new(dst_new, a, b, codes, cut, MAX_WIDTH);
     }
 
-    if (check_func(dsp.blend_uniform, "polaroverture_blend_uniform_%d", depth)) {
+    if (check_func(dsp.blend_uniform, "polaroverture_blend_uniform_%d",
+                   depth)) {
         declare_func(void, uint8_t *dst, const uint8_t *a, const uint8_t *b,
                      unsigned weight, ptrdiff_t width);
-        static const unsigned edge_weights[] = { 1, PO_WEIGHT_ONE / 2, PO_WEIGHT_ONE - 1 };
+        static const unsigned edge_weights[] = {
+            1, PO_WEIGHT_ONE / 2, PO_WEIGHT_ONE - 1
+        };
 
         for (int w = 0; w < FF_ARRAY_ELEMS(edge_weights) + 4; w++) {
-            unsigned weight = w < FF_ARRAY_ELEMS(edge_weights) ? edge_weights[w]
-                                                               : 1 + rnd() % (PO_WEIGHT_ONE - 1);
+            unsigned weight = w < FF_ARRAY_ELEMS(edge_weights) ?
+                              edge_weights[w] :
+                              1 + rnd() % (PO_WEIGHT_ONE - 1);
             for (int i = 0; i < 4; i++) {
                 int width = i ? 1 + rnd() % MAX_WIDTH : MAX_WIDTH;
                 int off = (rnd() % (MAX_SHIFT + 1)) * bps;
@@ -111,11 +119,13 @@ static void check_polaroverture(int depth)
 
     if (check_func(dsp.blend_ramp, "polaroverture_blend_ramp_%d", depth)) {
         declare_func(void, uint8_t *dst, const uint8_t *a, const uint8_t *b,
-                     const uint16_t *codes, const PORamp *ramp, ptrdiff_t width);
+                     const uint16_t *codes, const PORamp *ramp,
+                     ptrdiff_t width);
         PORamp ramp;
 
         for (int r = 0; r < 8; r++) {
-            /* narrow and wide ramps, reaching 0 below, inside and above the codes */
+            /* narrow and wide ramps, reaching 0 below, inside and above
+             * the codes */
             ramp.d      = r & 1 ? 1 + rnd() % 64 : 1 + rnd() % 65535;
             ramp.m      = UINT32_MAX / ramp.d;
             ramp.k      = rnd() % (2 * 65536);

@@ -2,7 +2,7 @@
 # and each option. The graphs are in tests/filtergraphs/polaroverture-*.
 FATE_POLAROVERTURE_TESTS = 1x1 area expr fade gbrap gbrp12 gray gray16 half invert odd420 paper spin yuv410p yuv411p yuv420p yuv422p10 yuv440p yuva420p10 yuva444p16 yuvj420p 
 
-FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLAROVERTURE TESTSRC2 SMPTEHDBARS COLOR FORMAT, FILE_PROTOCOL) += \
+FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLAROVERTURE TESTSRC2 SMPTEHDBARS COLOR FORMAT SCALE, FILE_PROTOCOL) += \
     $(FATE_POLAROVERTURE_TESTS:%=fate-filter-polaroverture-%)
 
 fate-filter-polaroverture-1x1: tests/data/filtergraphs/polaroverture-1x1

@@ -101,7 +101,7 @@ fi
 # properties come from main; a difference is a warning
 warn=$("$FFMPEG" -nostdin -hide_banner -loglevel warning -filter_complex \
        "$MAIN:d=0.4[a];$SECOND:d=0.4,setsar=2[b];[a][b]polaroverture=duration=0.2" -f null - 2>&1)
-check "differing sample aspect ratio: a warning" sh -c 'echo "$0" | grep -q "The inputs differ in colour range"' "$warn"
+check "differing sample aspect ratio: a warning" sh -c 'echo "$0" | grep -q "The inputs differ in color range"' "$warn"
 
 # a mid-stream size change is an error, not a crash
 out=$("$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
