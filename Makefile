@@ -4,7 +4,8 @@
 -include config.mak
 
 FFMPEG_VERSION ?= 9.0.2
-FFMPEG_API     ?= 8
+# the directory of patches/ that registers the filter (tools/patch-set)
+FFMPEG_PATCHES ?= ffmpeg-8.0+
 PROFILE        ?= full
 PREFIX         ?= /usr/local
 BUILDDIR       ?= build
@@ -15,7 +16,7 @@ STAMP   := $(BUILDDIR)/stamp
 FFMPEG  := $(BIN)/ffmpeg
 FFPROBE := $(BIN)/ffprobe
 ZMQSEND := $(BIN)/zmqsend
-PATCHES := $(sort $(wildcard patches/ffmpeg-$(FFMPEG_API)/*.patch))
+PATCHES := $(sort $(wildcard patches/$(FFMPEG_PATCHES)/*.patch))
 NPROC   := $(shell nproc 2>/dev/null || echo 2)
 
 # Everything of ours that goes into FFmpeg's tree, at the same relative path.
@@ -87,7 +88,7 @@ config.mak:
 
 # --- the FFmpeg tree: unpack, patch, copy our files in, configure, build ---
 
-SOURCE_ID := $(FFMPEG_VERSION) $(FFMPEG_API) $(FFMPEG_TARBALL) $(FFMPEG_SOURCE)
+SOURCE_ID := $(FFMPEG_VERSION) $(FFMPEG_PATCHES) $(FFMPEG_TARBALL) $(FFMPEG_SOURCE)
 
 # Unpack again only when the source or the patches change.
 $(STAMP)/source: FORCE
@@ -143,9 +144,9 @@ CHECK_VERSIONS ?= 8.1.2 7.1.5
 check-versions:
 	@for v in $(CHECK_VERSIONS); do \
 	    tarball=$$(tools/fetch-ffmpeg $$v) || exit 1; \
-	    api=$${v%%.*}; [ $$api -ge 8 ] && api=8; \
+	    set=$$(tools/patch-set $$v) || exit 1; \
 	    $(MAKE) --no-print-directory ffmpeg BUILDDIR=build/$$v FFMPEG_VERSION=$$v \
-	        FFMPEG_API=$$api FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= PROFILE=minimal || exit 1; \
+	        FFMPEG_PATCHES=$$set FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= PROFILE=minimal || exit 1; \
 	done
 	@tests/run-tests "$(addprefix build/,$(CHECK_VERSIONS))" unit fate integration
 
@@ -168,7 +169,7 @@ install: ffmpeg doc
 	install -m 644 $(MANPAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
 
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
-	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" $(FFMPEG_API)
+	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(FFMPEG_PATCHES)"
 
 # the patch applied to a pristine tree and tested there, patcheck over it
 check-upstream: upstream-patch
