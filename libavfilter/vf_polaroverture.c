@@ -135,52 +135,72 @@ typedef struct PolarOvertureContext {
 #define TFLAGS (FLAGS | AV_OPT_FLAG_RUNTIME_PARAM)
 
 static const AVOption polaroverture_options[] = {
-    { "curve", "polar curve f(theta): an expression in theta, W, H, or a preset: "
-               "cos=cos(theta) sin2=sin(2*theta) cos2=cos(2*theta) "
-               "cossin=cos(theta)+sin(theta) cosec3=0.25/sin(3*theta) circle=1 "
-               "cardioid=1+cos(theta) rose3=cos(3*theta) rose4=cos(2*theta) "
-               "lemniscate=sqrt(max(cos(2*theta),0))",
+    { "curve", "polar curve f(theta): an expression in theta, W, H, or a "
+               "preset: cos=cos(theta) sin2=sin(2*theta) cos2=cos(2*theta) "
+               "cossin=cos(theta)+sin(theta) cosec3=0.25/sin(3*theta) "
+               "circle=1 cardioid=1+cos(theta) rose3=cos(3*theta) "
+               "rose4=cos(2*theta) lemniscate=sqrt(max(cos(2*theta),0))",
       OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, TFLAGS },
-    { "x0", "start point column, expression in W, H (may lie outside the frame)",
+    { "x0", "start point column, expression in W, H (may lie outside the "
+            "frame)",
       OFFSET(x0_str), AV_OPT_TYPE_STRING, { .str = "(W-1)/2" }, 0, 0, TFLAGS },
     { "y0", "start point row, expression in W, H (may lie outside the frame)",
       OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, TFLAGS },
     { "duration", "length of the transition (> 0)",
-      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0, INT64_MAX / 2, FLAGS },
-    { "offset", "start of the transition after the main input's first frame; -1: wait for the start command",
-      OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000, INT64_MAX / 2, FLAGS },
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0,
+      INT64_MAX / 2, FLAGS },
+    { "offset", "start of the transition after the main input's first frame; "
+                "-1: wait for the start command",
+      OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000,
+      INT64_MAX / 2, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)",
       OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 0, REACH_MAX, TFLAGS },
     PO_TIMING_OPTION(OFFSET(timing), FLAGS),
-    { "softness", "edge width as a fraction of the transition, 0 for a hard edge",
+    { "softness", "edge width as a fraction of the transition, 0 for a hard "
+                  "edge",
       OFFSET(softness), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, 0, 1, TFLAGS },
     { "easing", "curve applied to p",
-      OFFSET(easing), AV_OPT_TYPE_INT, { .i64 = EASING_LINEAR }, 0, EASING_INOUT, TFLAGS, .unit = "easing" },
+      OFFSET(easing), AV_OPT_TYPE_INT, { .i64 = EASING_LINEAR }, 0,
+      EASING_INOUT, TFLAGS, .unit = "easing" },
         { "linear", "p unchanged",
-          0, AV_OPT_TYPE_CONST, { .i64 = EASING_LINEAR }, 0, 0, TFLAGS, .unit = "easing" },
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_LINEAR }, 0, 0, TFLAGS,
+          .unit = "easing" },
         { "in", "p^3",
-          0, AV_OPT_TYPE_CONST, { .i64 = EASING_IN }, 0, 0, TFLAGS, .unit = "easing" },
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_IN }, 0, 0, TFLAGS,
+          .unit = "easing" },
         { "out", "1-(1-p)^3",
-          0, AV_OPT_TYPE_CONST, { .i64 = EASING_OUT }, 0, 0, TFLAGS, .unit = "easing" },
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_OUT }, 0, 0, TFLAGS,
+          .unit = "easing" },
         { "inout", "cubic in, then out",
-          0, AV_OPT_TYPE_CONST, { .i64 = EASING_INOUT }, 0, 0, TFLAGS, .unit = "easing" },
-    { "invert", "closing wipe: weight 1 - w(1 - p), the main input shrinking into the curve",
+          0, AV_OPT_TYPE_CONST, { .i64 = EASING_INOUT }, 0, 0, TFLAGS,
+          .unit = "easing" },
+    { "invert", "closing wipe: weight 1 - w(1 - p), the main input shrinking "
+                "into the curve",
       OFFSET(invert), AV_OPT_TYPE_BOOL, { .i64 = 0 }, 0, 1, TFLAGS },
     PO_ANGLE_OPTION(OFFSET(angle), FLAGS),
-    { "spin", "rotational overture: radians the curve turns over the transition",
+    { "spin", "rotational overture: radians the curve turns over the "
+              "transition",
       OFFSET(spin), AV_OPT_TYPE_DOUBLE, { .dbl = 0 }, -1000, 1000, TFLAGS },
     { "transition", "what is revealed",
-      OFFSET(transition), AV_OPT_TYPE_INT, { .i64 = TRANSITION_POLAR }, 0, TRANSITION_FADE, FLAGS, .unit = "transition" },
+      OFFSET(transition), AV_OPT_TYPE_INT, { .i64 = TRANSITION_POLAR }, 0,
+      TRANSITION_FADE, FLAGS, .unit = "transition" },
         { "polar", "B grows along the curve",
-          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_POLAR }, 0, 0, FLAGS, .unit = "transition" },
+          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_POLAR }, 0, 0, FLAGS,
+          .unit = "transition" },
         { "fade", "the paper's linear fade of every sample",
-          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_FADE }, 0, 0, FLAGS, .unit = "transition" },
+          0, AV_OPT_TYPE_CONST, { .i64 = TRANSITION_FADE }, 0, 0, FLAGS,
+          .unit = "transition" },
     { "align", "how the second input's frames are timed",
-      OFFSET(align), AV_OPT_TYPE_INT, { .i64 = ALIGN_START }, 0, ALIGN_PTS, FLAGS, .unit = "align" },
-        { "start", "the second input starts at the transition, as in xfade (files)",
-          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_START }, 0, 0, FLAGS, .unit = "align" },
-        { "pts", "paired with the main input by timestamp, earlier frames dropped (live feeds)",
-          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_PTS }, 0, 0, FLAGS, .unit = "align" },
+      OFFSET(align), AV_OPT_TYPE_INT, { .i64 = ALIGN_START }, 0, ALIGN_PTS,
+      FLAGS, .unit = "align" },
+        { "start", "the second input starts at the transition, as in xfade "
+                   "(files)",
+          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_START }, 0, 0, FLAGS,
+          .unit = "align" },
+        { "pts", "paired with the main input by timestamp, earlier frames "
+                 "dropped (live feeds)",
+          0, AV_OPT_TYPE_CONST, { .i64 = ALIGN_PTS }, 0, 0, FLAGS,
+          .unit = "align" },
     { NULL }
 };
 
@@ -1420,7 +1440,8 @@ static const AVFilterPad polaroverture_outputs[] = {
 
 const PO_FILTER ff_vf_polaroverture = {
     PO_PUBLIC(name)        = "polaroverture",
-    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Transition between two videos along a polar curve."),
+    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Transition between two "
+                                                  "videos along a polar curve."),
     PO_PUBLIC(priv_class)  = &polaroverture_class,
     PO_PUBLIC(flags)       = AVFILTER_FLAG_SLICE_THREADS,
     .priv_size             = sizeof(PolarOvertureContext),

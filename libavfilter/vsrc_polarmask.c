@@ -64,13 +64,17 @@ static const AVOption polarmask_options[] = {
     { "s", "frame size",
       OFFSET(w), AV_OPT_TYPE_IMAGE_SIZE, { .str = "1920x1080" }, 0, 0, FLAGS },
     { "rate", "frame rate",
-      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
+      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX,
+      FLAGS },
     { "r", "frame rate",
-      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX, FLAGS },
+      OFFSET(frame_rate), AV_OPT_TYPE_VIDEO_RATE, { .str = "25" }, 1, INT_MAX,
+      FLAGS },
     { "duration", "length of the output; negative: no end",
-      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX,
+      FLAGS },
     { "d", "length of the output; negative: no end",
-      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX, FLAGS },
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = -1 }, -1, INT64_MAX,
+      FLAGS },
     { "curve", "polar curve f(theta): an expression in theta, W, H, or a "
                "preset of polaroverture",
       OFFSET(curve_str), AV_OPT_TYPE_STRING, { .str = "cos" }, 0, 0, FLAGS },
@@ -200,7 +204,9 @@ static const AVFilterPad polarmask_outputs[] = {
 
 const PO_FILTER ff_vsrc_polarmask = {
     PO_PUBLIC(name)        = "polarmask",
-    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Output polaroverture's threshold map as a gray16 luma wipe."),
+    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Output polaroverture's "
+                                                  "threshold map as a gray16 "
+                                                  "luma wipe."),
     PO_PUBLIC(priv_class)  = &polarmask_class,
     .priv_size             = sizeof(PolarMaskContext),
     .init                  = init,
