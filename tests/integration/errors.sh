@@ -35,11 +35,17 @@ expect_error "offset between -1 and 0" \
     "Invalid offset -0.5 s: it must be >= 0, or -1 to wait for the start command" "${G}polaroverture=offset=-0.5"
 expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite number of pixels is required" \
     "${G}polaroverture=x0=1/0"
-# named values are AVOption constants: AVOption names the option and the
-# value, `-h filter=` lists the allowed ones under each option
+# named values are AVOption constants: the error names the option and the
+# value (in words that differ between FFmpeg versions: 9.0 says 'Unable to
+# parse "timing" option value "fast"', 7.1 leaves the name to the graph's
+# 'Error applying option'), `-h filter=` lists the allowed ones
 for bad in timing=fast easing=cubic angle=quarter transition=wipe; do
-    expect_error "unknown ${bad%%=*}" "Unable to parse \"${bad%%=*}\" option value \"${bad#*=}\"" \
-        "${G}polaroverture=$bad"
+    expect_error "unknown ${bad%%=*}: the option is named" \
+        "Error applying option '${bad%%=*}' to filter 'polaroverture'" "${G}polaroverture=$bad"
+    expect_error "unknown ${bad%%=*}: AVOption cannot parse the value" \
+        "Unable to parse" "${G}polaroverture=$bad"
+    expect_error "unknown ${bad%%=*}: the value is shown" \
+        "\"${bad#*=}\"" "${G}polaroverture=$bad"
 done
 expect_error "timing out of range" "Value 2.000000 for parameter 'timing' out of range [0 - 1]" \
     "${G}polaroverture=timing=2"
