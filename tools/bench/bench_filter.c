@@ -4,9 +4,16 @@
  * output frame (the floor), and the mask initialisation time.
  *
  *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS
+ *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS CMD ARG ARG2
  *   bench_filter memcpy BYTES ITERATIONS
  *
- * Prints one line: "frame_ms init_ms" or "memcpy_ms".
+ * Prints one line: "frame_ms init_ms", or "memcpy_ms". With a command, the
+ * frames alternate between frames after no command and frames after the
+ * runtime command CMD (its argument alternating between ARG and ARG2, so
+ * that every command changes something), as a live stream with one command
+ * a frame at most has them: "frame_ms init_ms command_ms delay_median_ms
+ * delay_max_ms", command_ms the median time of the command itself, delay
+ * what a frame after a command took beyond the median frame without one.
  */
 
 #include <stdio.h>
@@ -70,13 +77,34 @@ static AVFrame *make_frame(int w, int h, enum AVPixelFormat fmt, unsigned seed)
     return f;
 }
 
+/* one frame on both inputs at pts through the filter, in ms */
+static double push_pull(AVFilterContext **src, AVFilterContext *sink,
+                        AVFrame **in, AVFrame *out, int64_t pts,
+                        int64_t duration)
+{
+    int64_t t0 = av_gettime_relative();
+    int ret;
+
+    for (int k = 0; k < 2; k++) {
+        in[k]->pts = pts;
+        in[k]->duration = duration;
+        if ((ret = av_buffersrc_add_frame_flags(src[k], in[k],
+                                                AV_BUFFERSRC_FLAG_KEEP_REF)) < 0)
+            die("push", ret);
+    }
+    if ((ret = av_buffersink_get_frame(sink, out)) < 0)
+        die("pull", ret);
+    av_frame_unref(out);
+    return (av_gettime_relative() - t0) / 1000.0;
+}
+
 int main(int argc, char **argv)
 {
     AVFilterGraph *graph;
     AVFilterContext *src[2], *sink, *po;
     AVFrame *in[2], *out;
     char args[256];
-    double *times, init_ms;
+    double *times, *cmd_times, *delays, init_ms, frame_ms;
     int w, h, threads, iters, ret;
     enum AVPixelFormat fmt;
     int64_t t0;
@@ -102,7 +130,7 @@ int main(int argc, char **argv)
         printf("%.4f\n", median(times, iters));
         return 0;
     }
-    if (argc != 7) {
+    if (argc != 7 && argc != 10) {
         fprintf(stderr, "usage: see the comment at the top of bench_filter.c\n");
         return 2;
     }
@@ -145,32 +173,44 @@ int main(int argc, char **argv)
     in[1] = make_frame(w, h, fmt, 2);
     out = av_frame_alloc();
     times = av_malloc_array(iters, sizeof(*times));
-    if (!out || !times)
+    cmd_times = av_malloc_array(iters, sizeof(*cmd_times));
+    delays = av_malloc_array(iters, sizeof(*delays));
+    if (!out || !times || !cmd_times || !delays)
         die("frames", AVERROR(ENOMEM));
 
-    /* the first frames start the transition at pts 0; the measured ones sit
-     * at p = 0.5 (duration 100 s, one millisecond apart) */
-    for (int i = -1; i < iters; i++) {
-        int64_t pts = i < 0 ? 0 : 50000 + i;
+    /* the first frames start the transition at pts 0 and last until the
+     * measured ones, at p = 0.5 (duration 100 s, one millisecond apart) */
+    push_pull(src, sink, in, out, 0, 50000);
+    for (int i = 0; i < iters; i++) {
+        times[i] = push_pull(src, sink, in, out, 50000 + 2 * i, 1);
+        if (argc != 10)
+            continue;
         t0 = av_gettime_relative();
-        for (int k = 0; k < 2; k++) {
-            in[k]->pts = pts;
-            in[k]->duration = 1;
-            if ((ret = av_buffersrc_add_frame_flags(src[k], in[k], AV_BUFFERSRC_FLAG_KEEP_REF)) < 0)
-                die("push", ret);
-        }
-        if ((ret = av_buffersink_get_frame(sink, out)) < 0)
-            die("pull", ret);
-        if (i >= 0)
-            times[i] = (av_gettime_relative() - t0) / 1000.0;
-        av_frame_unref(out);
+        if ((ret = avfilter_graph_send_command(graph, "po", argv[7],
+                                               argv[8 + (i & 1)], NULL, 0,
+                                               0)) < 0)
+            die("command", ret);
+        cmd_times[i] = (av_gettime_relative() - t0) / 1000.0;
+        delays[i] = cmd_times[i] + push_pull(src, sink, in, out,
+                                             50000 + 2 * i + 1, 1);
     }
-    printf("%.4f %.1f\n", median(times, iters), init_ms);
+    frame_ms = median(times, iters);
+    printf("%.4f %.1f", frame_ms, init_ms);
+    if (argc == 10) {
+        for (int i = 0; i < iters; i++)
+            delays[i] -= frame_ms;
+        printf(" %.2f %.2f", median(cmd_times, iters), median(delays, iters));
+        qsort(delays, iters, sizeof(*delays), cmp_double);
+        printf(" %.2f", delays[iters - 1]);
+    }
+    printf("\n");
 
     av_frame_free(&in[0]);
     av_frame_free(&in[1]);
     av_frame_free(&out);
     av_free(times);
+    av_free(cmd_times);
+    av_free(delays);
     avfilter_graph_free(&graph);
     return 0;
 }
