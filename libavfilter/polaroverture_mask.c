@@ -29,6 +29,7 @@
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
 
+#include "config.h"
 #include "polaroverture_mask.h"
 
 typedef struct POCurvePreset {
@@ -134,6 +135,7 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
         vars[0] = diamond_theta(4.0 * i / PO_CURVE_STEPS);
         curve->dir[i] = fabs(av_expr_eval(expr, vars, NULL));
     }
+    curve->dir[PO_CURVE_STEPS + 1] = curve->dir[PO_CURVE_STEPS];
 }
 
 /* a table over one turn at position u in [0, PO_CURVE_STEPS] */
@@ -232,15 +234,11 @@ static double spin_reveal(const POSpinMap *sm, double dir, double rho)
     return t0 + (t1 - t0) * frac;
 }
 
-static av_always_inline double
-threshold(const POCurve *curve, const POPolarParams *pp, double dx, double dy)
+/* the diamond angle of a direction folded as the angle option says */
+static double fold_diamond(const POPolarParams *pp, double dx, double dy)
 {
-    double r = sqrt(dx * dx + dy * dy), d, f;
+    double d = dx || dy ? diamond(dx, dy) : 0;
 
-    if (!r)         /* the center itself: on every curve not zero there */
-        d = 0;
-    else
-        d = diamond(dx, dy);
     if (pp->half_angle) {
         /* the paper's atan(dy / dx): the opposite half-turn folded over */
         if (d > 1 && d < 3)
@@ -248,16 +246,14 @@ threshold(const POCurve *curve, const POPolarParams *pp, double dx, double dy)
         if (d >= 4)
             d -= 4;
     }
+    return d;
+}
 
-    if (pp->spin)
-        return spin_reveal(pp->spin, d, r / pp->radius);
-
-    f = table_lookup(curve->dir, d * (PO_CURVE_STEPS / 4.0));
-    if (!(f > 0))
-        return INFINITY;
-    if (isinf(f))
-        return 0;
-    return r / (pp->radius * f);
+/* threshold of a sample of a turning curve */
+static double spin_threshold(const POPolarParams *pp, double dx, double dy)
+{
+    return spin_reveal(pp->spin, fold_diamond(pp, dx, dy),
+                       sqrt(dx * dx + dy * dy) / pp->radius);
 }
 
 /* Chroma samples sit where MPEG-2 and H.264 put them by default:
@@ -290,23 +286,71 @@ static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
     return c + (c < v);
 }
 
-int ff_polaroverture_area_remap(POMask *masks, int nb_masks)
+/* sample x's dx as the kernels compute it */
+static inline float row_dx(const POCodeRow *row, int x)
+{
+    return (float)x * row->step + row->dx0;
+}
+
+/**
+ * The kernels' geometry of row y: row[0] for the samples left of the center
+ * (dx < 0), which are [0, *split), row[1] for the others.
+ */
+static void code_rows(POCodeRow row[2], int *split, const POPolarParams *pp,
+                      int width, int y)
+{
+    const int quarter = PO_CURVE_STEPS / 4;
+    float dy = sample_dy(pp, y);
+    int lo = 0, hi = width;
+    POCodeRow common = {
+        .dx0    = -pp->x0,
+        .step   = 1 << pp->log2_sx,
+        .dy2    = dy * dy,
+        .ady    = fabsf(dy),
+        .radius = pp->radius,
+    };
+
+    row[0] = row[1] = common;
+    /* diamond angles: 0..1 right and down (y grows downwards), 1..2 left
+     * and down, 2..3 left and up, 3..4 right and up; half folds the left
+     * half-turn over the right one */
+    if (dy >= 0) {
+        row[0].base  = pp->half_angle ? 3 * quarter : quarter;
+        row[0].num_x = 1;
+        row[1].base  = 0;
+        row[1].num_y = 1;
+    } else {
+        row[0].base  = pp->half_angle ? 0 : 2 * quarter;
+        row[0].num_y = 1;
+        row[1].base  = 3 * quarter;
+        row[1].num_x = 1;
+    }
+
+    /* the first sample with dx >= 0, in the kernels' arithmetic */
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (row_dx(&common, mid) >= 0)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    *split = lo;
+}
+
+void ff_polaroverture_area_remap(POMask *masks, int nb_masks,
+                                 uint32_t *scratch)
 {
     const POMask *luma = masks;
     size_t n = (size_t)luma->width * luma->height;
     uint64_t below = 0;
-    uint32_t *count = av_calloc(PO_NB_CODES, sizeof(*count));
-    uint16_t *rank  = av_malloc_array(PO_NB_CODES, sizeof(*rank));
+    uint32_t *rank = scratch;
 
-    if (!count || !rank) {
-        av_free(count);
-        av_free(rank);
-        return AVERROR(ENOMEM);
-    }
+    memset(scratch, 0, PO_NB_CODES * sizeof(*scratch));
     for (size_t i = 0; i < n; i++)
-        count[luma->codes[i]]++;
+        scratch[luma->codes[i]]++;
+    /* each count becomes its code's rank */
     for (int c = 0; c < PO_NB_CODES; c++) {
-        below += count[c];
+        below += scratch[c];
         rank[c] = (uint16_t)((below * PO_CODE_ONE + n - 1) / n);
     }
 
@@ -320,9 +364,6 @@ int ff_polaroverture_area_remap(POMask *masks, int nb_masks)
             m->tile_max[k] = rank[m->tile_max[k]];
         }
     }
-    av_free(count);
-    av_free(rank);
-    return 0;
 }
 
 int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
@@ -356,41 +397,104 @@ void ff_polaroverture_mask_free(POMask *m)
     av_freep(&m->tile_max);
 }
 
-void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve,
-                                const POPolarParams *pp, enum POCodeMap map,
-                                int y0, int y1)
+static void codes_linear_c(uint16_t *codes, const float *dir,
+                           const POCodeRow *row, ptrdiff_t start,
+                           ptrdiff_t end)
 {
-    for (int y = y0; y < y1; y++) {
-        uint16_t *row = m->codes + (size_t)y * m->width;
+    for (ptrdiff_t x = start; x < end; x++)
+        codes[x] = ff_polaroverture_code_linear(
+                       ff_polaroverture_row_threshold(dir, row, x));
+}
+
+static void codes_spread_c(uint16_t *codes, const float *dir,
+                           const POCodeRow *row, ptrdiff_t start,
+                           ptrdiff_t end)
+{
+    for (ptrdiff_t x = start; x < end; x++)
+        codes[x] = ff_polaroverture_code_spread(
+                       ff_polaroverture_row_threshold(dir, row, x));
+}
+
+av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
+{
+    dsp->codes_linear = codes_linear_c;
+    dsp->codes_spread = codes_spread_c;
+
+#if ARCH_X86 && HAVE_X86ASM
+    ff_polaroverture_mask_dsp_init_x86(dsp);
+#endif
+}
+
+/* codes of row y */
+static void mask_row(POMask *m, const POCurve *curve, const POPolarParams *pp,
+                     const POMaskDSPContext *dsp, enum POCodeMap map, int y)
+{
+    uint16_t *codes = m->codes + (size_t)y * m->width;
+    POCodeRow row[2];
+    int split;
+
+    if (pp->spin) {
         double dy = sample_dy(pp, y);
         for (int x = 0; x < m->width; x++)
-            row[x] = map_code(map, threshold(curve, pp, sample_dx(pp, x), dy));
+            codes[x] = map_code(map, spin_threshold(pp, sample_dx(pp, x), dy));
+        return;
+    }
+    code_rows(row, &split, pp, m->width, y);
+    for (int i = 0; i < 2; i++) {
+        int start = i ? split : 0, end = i ? m->width : split;
+        if (start == end)
+            continue;
+        if (map == PO_CODES_SPREAD)
+            dsp->codes_spread(codes, curve->dir, &row[i], start, end);
+        else
+            dsp->codes_linear(codes, curve->dir, &row[i], start, end);
     }
 }
 
-void ff_polaroverture_mask_tiles(POMask *m, int ty0, int ty1)
+/* code ranges of tile row ty, from its codes */
+static void mask_tile_row(POMask *m, int ty)
 {
-    for (int ty = ty0; ty < ty1; ty++) {
-        int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
+    uint16_t *lo = m->tile_min + (size_t)ty * m->tiles_x;
+    uint16_t *hi = m->tile_max + (size_t)ty * m->tiles_x;
+    int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
+
+    for (int tx = 0; tx < m->tiles_x; tx++) {
+        lo[tx] = UINT16_MAX;
+        hi[tx] = 0;
+    }
+    for (int y = ty * PO_TILE_H; y < y1; y++) {
+        const uint16_t *row = m->codes + (size_t)y * m->width;
         for (int tx = 0; tx < m->tiles_x; tx++) {
             int x1 = FFMIN((tx + 1) * PO_TILE_W, m->width);
-            unsigned lo = UINT16_MAX, hi = 0;
-            for (int y = ty * PO_TILE_H; y < y1; y++) {
-                const uint16_t *row = m->codes + (size_t)y * m->width;
-                for (int x = tx * PO_TILE_W; x < x1; x++) {
-                    lo = FFMIN(lo, row[x]);
-                    hi = FFMAX(hi, row[x]);
-                }
+            unsigned tmin = lo[tx], tmax = hi[tx];
+            for (int x = tx * PO_TILE_W; x < x1; x++) {
+                tmin = FFMIN(tmin, row[x]);
+                tmax = FFMAX(tmax, row[x]);
             }
-            m->tile_min[ty * m->tiles_x + tx] = lo;
-            m->tile_max[ty * m->tiles_x + tx] = hi;
+            lo[tx] = tmin;
+            hi[tx] = tmax;
         }
     }
 }
 
-void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
-                                 const POPolarParams *pp, enum POCodeMap map)
+void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
+                                     const POPolarParams *pp,
+                                     const POMaskDSPContext *dsp,
+                                     enum POCodeMap map, int ty0, int ty1)
 {
-    ff_polaroverture_mask_rows(m, curve, pp, map, 0, m->height);
-    ff_polaroverture_mask_tiles(m, 0, m->tiles_y);
+    for (int ty = ty0; ty < ty1; ty++) {
+        int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
+        for (int y = ty * PO_TILE_H; y < y1; y++)
+            mask_row(m, curve, pp, dsp, map, y);
+        /* while the tile row is still in the cache */
+        mask_tile_row(m, ty);
+    }
+}
+
+void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
+                                 const POPolarParams *pp,
+                                 const POMaskDSPContext *dsp,
+                                 enum POCodeMap map)
+{
+    ff_polaroverture_mask_tile_rows(m, curve, pp, dsp, map, 0, m->tiles_y);
 }

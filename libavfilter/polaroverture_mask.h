@@ -36,8 +36,11 @@
 #ifndef AVFILTER_POLAROVERTURE_MASK_H
 #define AVFILTER_POLAROVERTURE_MASK_H
 
+#include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 
+#include "libavutil/attributes.h"
 #include "libavutil/eval.h"
 
 /** Samples of |f| over one turn; each table has one more entry. */
@@ -55,7 +58,9 @@
  */
 typedef struct POCurve {
     float theta[PO_CURVE_STEPS + 1]; ///< at theta = -pi + 2 pi i / STEPS
-    float dir[PO_CURVE_STEPS + 1];   ///< at diamond angle 4 i / STEPS
+    /** at diamond angle 4 i / STEPS; the last entry repeats the one before,
+     * so that a lookup at diamond angle 4 reads no further */
+    float dir[PO_CURVE_STEPS + 2];
 } POCurve;
 
 /**
@@ -128,6 +133,91 @@ typedef struct POMask {
     uint16_t *tile_max;     ///< largest code of each tile
 } POMask;
 
+/**
+ * The geometry of a run of samples of one row within one quadrant around
+ * the center, for the threshold kernels. They work in single precision, C
+ * and SIMD alike, in the order ff_polaroverture_row_threshold() gives, so
+ * that both return the same codes.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 28.
+ */
+typedef struct POCodeRow {
+    float dx0;          ///< dx of the row's sample 0
+    float step;         ///< luma pixels from one sample to the next
+    float dy2;          ///< dy * dy
+    float ady;          ///< |dy|
+    /** The diamond angle within the quadrant is
+     * (num_x |dx| + num_y |dy|) / (|dx| + |dy|); one of the two is 1. */
+    float num_x, num_y;
+    float radius;       ///< R
+    int base;           ///< dir table index of the quadrant's start
+} POCodeRow;
+
+/**
+ * Switching threshold T of sample x of a row: r / (R |f|), |f| interpolated
+ * from the dir table (the nearest entry next to a pole or an undefined
+ * value); +inf where |f| is 0 or undefined.
+ */
+static av_always_inline float
+ff_polaroverture_row_threshold(const float *dir, const POCodeRow *row,
+                               ptrdiff_t x)
+{
+    float dx = (float)x * row->step + row->dx0;
+    float ax = fabsf(dx);
+    float r = sqrtf(dx * dx + row->dy2);
+    float s = ax + row->ady;
+    float num = ax * row->num_x + row->ady * row->num_y;
+    /* the center itself: any direction will do */
+    float q = s > 0 ? num / s : 0;
+    float u = q * (PO_CURVE_STEPS / 4);
+    int iu = (int)u;
+    float frac = u - (float)iu;
+    float v0 = dir[row->base + iu], v1 = dir[row->base + iu + 1], f;
+
+    if (isfinite(v0) && isfinite(v1))
+        f = v0 + (v1 - v0) * frac;
+    else
+        f = frac < 0.5f ? v0 : v1;
+    if (!(f > 0))
+        return INFINITY;
+    return r / (row->radius * f);
+}
+
+/** ceil(v) of 0 <= v < 2^31, without the libm call */
+static av_always_inline unsigned ff_polaroverture_ceil(float v)
+{
+    int c = (int)v;
+    return c + (c < v);
+}
+
+/** Code of T: ceil(T PO_CODE_ONE), PO_CODE_NEVER above T = PO_T_MAX. */
+static av_always_inline unsigned ff_polaroverture_code_linear(float t)
+{
+    return t <= (float)PO_T_MAX ? ff_polaroverture_ceil(t * PO_CODE_ONE)
+                                : PO_CODE_NEVER;
+}
+
+/** Code of T spread over [0, inf): ceil(T / (1 + T) (PO_CODE_NEVER - 1)). */
+static av_always_inline unsigned ff_polaroverture_code_spread(float t)
+{
+    return t < INFINITY ? ff_polaroverture_ceil(t / (1 + t) *
+                                                (PO_CODE_NEVER - 1))
+                        : PO_CODE_NEVER;
+}
+
+typedef struct POMaskDSPContext {
+    /** codes[x] = ff_polaroverture_code_linear(T of sample x) for x in
+     * [start, end) */
+    void (*codes_linear)(uint16_t *codes, const float *dir,
+                         const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
+    /** the same with ff_polaroverture_code_spread() */
+    void (*codes_spread)(uint16_t *codes, const float *dir,
+                         const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
+} POMaskDSPContext;
+
+/** The C kernels, or the CPU's SIMD ones. */
+void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp);
+void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp);
+
 /** Values of the timing and angle options of polaroverture and polarmask. */
 enum POTiming { PO_TIMING_LINEAR, PO_TIMING_AREA };
 enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
@@ -189,9 +279,10 @@ void ff_polaroverture_spin_free(POSpinMap *sm);
  * luma samples whose code is smaller or equal, so that the switched area
  * grows linearly with p and everything has switched at p = 1.
  * masks[0], the luma mask, gives the distribution.
- * @return 0 or AVERROR(ENOMEM)
+ * @param scratch PO_NB_CODES entries, so that this step cannot fail
  */
-int ff_polaroverture_area_remap(POMask *masks, int nb_masks);
+void ff_polaroverture_area_remap(POMask *masks, int nb_masks,
+                                 uint32_t *scratch);
 
 /**
  * Allocate a mask of width x height samples.
@@ -201,16 +292,16 @@ int ff_polaroverture_mask_alloc(POMask *m, int width, int height);
 
 void ff_polaroverture_mask_free(POMask *m);
 
-/** Fill the codes of rows [y0, y1) of an allocated mask. */
-void ff_polaroverture_mask_rows(POMask *m, const POCurve *curve,
-                                const POPolarParams *pp, enum POCodeMap map,
-                                int y0, int y1);
-
-/** Fill the code ranges of tile rows [ty0, ty1) from the codes. */
-void ff_polaroverture_mask_tiles(POMask *m, int ty0, int ty1);
+/** Fill the codes and code ranges of tile rows [ty0, ty1) of a mask. */
+void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
+                                     const POPolarParams *pp,
+                                     const POMaskDSPContext *dsp,
+                                     enum POCodeMap map, int ty0, int ty1);
 
 /** Fill all codes and tile ranges of an allocated mask. */
 void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
-                                 const POPolarParams *pp, enum POCodeMap map);
+                                 const POPolarParams *pp,
+                                 const POMaskDSPContext *dsp,
+                                 enum POCodeMap map);
 
 #endif /* AVFILTER_POLAROVERTURE_MASK_H */

@@ -92,6 +92,7 @@ typedef struct PolarOvertureContext {
 
     AVExpr *curve;
     PolarOvertureDSPContext dsp;
+    POMaskDSPContext mask_dsp;
 
     int nb_planes;
     int bytes_per_sample;
@@ -332,36 +333,27 @@ typedef struct MaskJob {
     POMask *mask;
     const POCurve *curve;
     const POPolarParams *pp;
+    const POMaskDSPContext *dsp;
     enum POCodeMap codes;
 } MaskJob;
 
-static int mask_rows_slice(AVFilterContext *ctx, void *arg, int jobnr,
-                           int nb_jobs)
-{
-    const MaskJob *job = arg;
-    int h = job->mask->height;
-
-    ff_polaroverture_mask_rows(job->mask, job->curve, job->pp, job->codes,
-                               ff_slice_pos(h, jobnr, nb_jobs),
-                               ff_slice_pos(h, jobnr + 1, nb_jobs));
-    return 0;
-}
-
-static int mask_tiles_slice(AVFilterContext *ctx, void *arg, int jobnr,
-                            int nb_jobs)
+static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const MaskJob *job = arg;
     int n = job->mask->tiles_y;
 
-    ff_polaroverture_mask_tiles(job->mask, ff_slice_pos(n, jobnr, nb_jobs),
-                                ff_slice_pos(n, jobnr + 1, nb_jobs));
+    ff_polaroverture_mask_tile_rows(job->mask, job->curve, job->pp, job->dsp,
+                                    job->codes,
+                                    ff_slice_pos(n, jobnr, nb_jobs),
+                                    ff_slice_pos(n, jobnr + 1, nb_jobs));
     return 0;
 }
 
 /**
  * Compute the masks of every plane geometry for the current options and
- * the given curve into masks[]. The context is left alone, so that a
- * failure keeps the old masks.
+ * the given curve into masks[], reusing their buffers where the size fits.
+ * Everything that can fail comes before the first code is written, so that
+ * a failure leaves masks[] as they were.
  */
 static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
 {
@@ -376,6 +368,8 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     };
     POSpinMap spin = { NULL };
     POCurve *curve_tab;
+    POMask fresh[2] = { { 0 } };
+    uint32_t *area_scratch = NULL;
     int has_direction;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
@@ -400,26 +394,42 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     if (s->spin) {
         ret = ff_polaroverture_spin_init(&spin, curve_tab, s->spin);
         if (ret < 0)
-            goto fail;
+            goto end;
         pp.spin = &spin;
     }
-
+    if (s->timing == PO_TIMING_AREA) {
+        area_scratch = av_malloc_array(PO_NB_CODES, sizeof(*area_scratch));
+        if (!area_scratch) {
+            ret = AVERROR(ENOMEM);
+            goto end;
+        }
+    }
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
         int mh = i ? AV_CEIL_RSHIFT(h, desc->log2_chroma_h) : h;
-        MaskJob job = { .mask = &masks[i], .curve = curve_tab, .pp = &pp,
-                        .codes = codes };
 
-        pp.log2_sx = i ? desc->log2_chroma_w : 0;
-        pp.log2_sy = i ? desc->log2_chroma_h : 0;
-        ret = ff_polaroverture_mask_alloc(&masks[i], mw, mh);
+        if (masks[i].codes && masks[i].width == mw && masks[i].height == mh)
+            continue;
+        ret = ff_polaroverture_mask_alloc(&fresh[i], mw, mh);
         if (ret < 0) {
             av_log(ctx, AV_LOG_ERROR,
                    "Cannot allocate the %dx%d mask: out of memory\n", mw, mh);
-            goto fail;
+            free_masks(fresh);
+            goto end;
         }
-        ff_filter_execute(ctx, mask_rows_slice, &job, NULL, FFMIN(mh, nb_jobs));
-        ff_filter_execute(ctx, mask_tiles_slice, &job, NULL,
+    }
+
+    for (int i = 0; i < s->nb_masks; i++) {
+        MaskJob job = { .mask = &masks[i], .curve = curve_tab, .pp = &pp,
+                        .dsp = &s->mask_dsp, .codes = codes };
+
+        if (fresh[i].codes) {
+            ff_polaroverture_mask_free(&masks[i]);
+            masks[i] = fresh[i];
+        }
+        pp.log2_sx = i ? desc->log2_chroma_w : 0;
+        pp.log2_sy = i ? desc->log2_chroma_h : 0;
+        ff_filter_execute(ctx, mask_slice, &job, NULL,
                           FFMIN(masks[i].tiles_y, nb_jobs));
     }
     if (has_direction && s->transition == TRANSITION_POLAR &&
@@ -427,22 +437,16 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition "
                "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
                "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
-    if (s->timing == PO_TIMING_AREA) {
-        ret = ff_polaroverture_area_remap(masks, s->nb_masks);
-        if (ret < 0)
-            goto fail;
-    }
-
-    ff_polaroverture_spin_free(&spin);
-    av_free(curve_tab);
+    if (area_scratch)
+        ff_polaroverture_area_remap(masks, s->nb_masks, area_scratch);
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
-    return 0;
-fail:
+    ret = 0;
+end:
     ff_polaroverture_spin_free(&spin);
+    av_free(area_scratch);
     av_free(curve_tab);
-    free_masks(masks);
     return ret;
 }
 
@@ -545,6 +549,7 @@ static int config_output(AVFilterLink *outlink)
     for (int p = 0; p < s->nb_planes; p++)
         s->plane_mask[p] = s->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&s->dsp, desc->comp[0].depth);
+    ff_polaroverture_mask_dsp_init(&s->mask_dsp);
 
     free_masks(s->masks);
     if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
@@ -1351,7 +1356,6 @@ static int changes_geometry(const char *option)
 static int apply_geometry(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
-    POMask masks[2] = { { 0 } };
     AVExpr *curve = NULL;
     int ret;
 
@@ -1360,13 +1364,11 @@ static int apply_geometry(AVFilterContext *ctx)
         return ret;
     /* before configuration, config_output builds the masks */
     if (ctx->outputs[0]->w) {
-        ret = build_masks(ctx, curve, masks);
+        ret = build_masks(ctx, curve, s->masks);
         if (ret < 0) {
             av_expr_free(curve);
             return ret;
         }
-        free_masks(s->masks);
-        memcpy(s->masks, masks, sizeof(masks));
     }
     FFSWAP(AVExpr *, s->curve, curve);
     av_expr_free(curve);

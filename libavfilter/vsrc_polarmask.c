@@ -115,6 +115,7 @@ static int config_output(AVFilterLink *outlink)
                          .half_angle = s->angle == PO_ANGLE_HALF };
     POCurve *curve = NULL;
     POMask mask = { 0 };
+    POMaskDSPContext dsp;
     int ret;
 
     outlink->w = s->w;
@@ -143,13 +144,18 @@ static int config_output(AVFilterLink *outlink)
         goto end;
     }
     ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h);
-    ff_polaroverture_mask_build(&mask, curve, &pp,
+    ff_polaroverture_mask_dsp_init(&dsp);
+    ff_polaroverture_mask_build(&mask, curve, &pp, &dsp,
                                 s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                             : PO_CODES_LINEAR);
     if (s->timing == PO_TIMING_AREA) {
-        ret = ff_polaroverture_area_remap(&mask, 1);
-        if (ret < 0)
+        uint32_t *scratch = av_malloc_array(PO_NB_CODES, sizeof(*scratch));
+        if (!scratch) {
+            ret = AVERROR(ENOMEM);
             goto end;
+        }
+        ff_polaroverture_area_remap(&mask, 1, scratch);
+        av_free(scratch);
     }
 
     av_frame_free(&s->map);

@@ -30,6 +30,18 @@ SECTION_RODATA 32
 pd_16384: times 8 dd 16384
 pd_98304: times 8 dd 98304
 pd_32767: times 8 dd 32767
+pd_65535: times 8 dd 65535
+pd_0to7:  dd 0, 1, 2, 3, 4, 5, 6, 7
+pd_abs:   times 8 dd 0x7fffffff
+ps_0:     times 8 dd 0.0
+ps_0_5:   times 8 dd 0.5
+ps_1:     times 8 dd 1.0
+ps_2:     times 8 dd 2.0
+ps_8:     times 8 dd 8.0
+ps_inf:   times 8 dd 0x7f800000
+ps_quarter_steps: times 8 dd 16384.0   ; PO_CURVE_STEPS / 4
+ps_code_one:      times 8 dd 32760.0   ; PO_CODE_ONE
+ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
 
 SECTION .text
 
@@ -314,5 +326,105 @@ BLEND_UNIFORM 8
 BLEND_UNIFORM 16
 BLEND_RAMP 8
 BLEND_RAMP 16
+
+; Switching codes of samples [start, end) of one row segment (POCodeRow at
+; rowq): ff_polaroverture_row_threshold() and the code of its T, with the
+; same single precision operations in the same order, eight samples at a
+; time. A last vector of fewer samples is computed whole (its table indices
+; stay within the table: the diamond fraction is in [0, 1] for any dx) and
+; stored sample by sample.
+; %1: linear or spread
+%macro THRESHOLD_CODES 1
+cglobal polaroverture_codes_%1, 5, 7, 16, codes, dir, row, start, end, x, t0
+    vbroadcastss m13, [rowq]            ; dx0
+    vbroadcastss m14, [rowq + 4]        ; step
+    vbroadcastss m12, [rowq + 8]        ; dy^2
+    vbroadcastss m11, [rowq + 12]       ; |dy|
+    vbroadcastss m10, [rowq + 16]       ; num_x
+    vbroadcastss  m9, [rowq + 20]       ; num_y
+    mulps         m9, m11               ; |dy| num_y, the same for the row
+    vbroadcastss  m8, [rowq + 24]       ; R
+    vpbroadcastd  m7, [rowq + 28]       ; base
+    movd         xm15, startd
+    vpbroadcastd m15, xm15
+    paddd        m15, [pd_0to7]
+    cvtdq2ps     m15, m15               ; x, exact below 2^24
+    mov           xq, startq
+    cmp           xq, endq
+    jge .end
+.loop:
+    mulps         m0, m15, m14
+    addps         m0, m13               ; dx
+    andps         m1, m0, [pd_abs]      ; |dx|
+    mulps         m0, m0
+    addps         m0, m12
+    sqrtps        m0, m0                ; r
+    addps         m2, m1, m11           ; s = |dx| + |dy|
+    mulps         m3, m1, m10
+    addps         m3, m9                ; num
+    divps         m3, m2
+    ; 0 / 0 at the center is NaN, which maxps replaces by its second operand
+    maxps         m3, [ps_0]            ; q
+    mulps         m3, [ps_quarter_steps]
+    cvttps2dq     m4, m3
+    cvtdq2ps      m5, m4
+    subps         m3, m5                ; frac
+    paddd         m4, m7                ; table index
+    pcmpeqd       m6, m6
+    vgatherdps    m5, [dirq + m4*4], m6       ; v0
+    pcmpeqd       m6, m6
+    vgatherdps    m1, [dirq + m4*4 + 4], m6   ; v1
+    subps         m6, m1, m5
+    mulps         m6, m3
+    addps         m6, m5                ; v0 + (v1 - v0) frac
+    ; next to an infinite or NaN entry, the nearest entry instead
+    subps         m2, m5, m5
+    subps         m4, m1, m1
+    vcmpps        m2, m2, m4, 7         ; both finite (ordered)
+    vcmpps        m4, m3, [ps_0_5], 1   ; frac < 0.5
+    vblendvps     m1, m1, m5, m4        ; frac < 0.5 ? v0 : v1
+    vblendvps     m6, m1, m6, m2        ; |f|
+    mulps         m1, m6, m8
+    divps         m0, m1                ; T = r / (R |f|)
+    vcmpps        m2, m6, [ps_0], 0x1e  ; |f| > 0, false for NaN
+%ifidn %1, linear
+    vcmpps        m3, m0, [ps_2], 2     ; T <= 2, false for NaN
+    mulps         m0, [ps_code_one]
+%else
+    vcmpps        m3, m0, [ps_inf], 1   ; T < inf, false for NaN
+    addps         m1, m0, [ps_1]
+    divps         m0, m1
+    mulps         m0, [ps_code_spread]
+%endif
+    andps         m2, m3
+    roundps       m0, m0, 2             ; ceil
+    cvttps2dq     m0, m0
+    mova          m1, [pd_65535]
+    vblendvps     m0, m1, m0, m2
+    vextracti128 xm1, m0, 1
+    packusdw     xm0, xm1
+    addps        m15, [ps_8]
+    lea          t0q, [xq + 8]
+    cmp          t0q, endq
+    jg .last
+    movu [codesq + 2 * xq], xm0
+    mov           xq, t0q
+    cmp           xq, endq
+    jl .loop
+    RET
+.last:
+    movd         t0d, xm0
+    mov [codesq + 2 * xq], t0w
+    psrldq       xm0, 2
+    inc           xq
+    cmp           xq, endq
+    jl .last
+.end:
+    RET
+%endmacro
+
+INIT_YMM avx2
+THRESHOLD_CODES linear
+THRESHOLD_CODES spread
 
 %endif ; ARCH_X86_64

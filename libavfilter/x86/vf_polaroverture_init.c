@@ -27,6 +27,7 @@
 #include "libavutil/cpu.h"
 #include "libavutil/x86/cpu.h"
 #include "libavfilter/polaroverture.h"
+#include "libavfilter/polaroverture_mask.h"
 
 #define SELECT_CODES(bits, opt)                                             \
 void ff_polaroverture_select_codes_##bits##_##opt(uint8_t *dst,             \
@@ -77,6 +78,25 @@ av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
             dsp->blend_uniform = ff_polaroverture_blend_uniform_8_avx2;
             dsp->blend_ramp    = ff_polaroverture_blend_ramp_8_avx2;
         }
+    }
+#endif
+}
+
+void ff_polaroverture_codes_linear_avx2(uint16_t *codes, const float *dir,
+                                        const POCodeRow *row, ptrdiff_t start,
+                                        ptrdiff_t end);
+void ff_polaroverture_codes_spread_avx2(uint16_t *codes, const float *dir,
+                                        const POCodeRow *row, ptrdiff_t start,
+                                        ptrdiff_t end);
+
+av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
+{
+#if ARCH_X86_64
+    int cpu_flags = av_get_cpu_flags();
+
+    if (EXTERNAL_AVX2_FAST(cpu_flags)) {
+        dsp->codes_linear = ff_polaroverture_codes_linear_avx2;
+        dsp->codes_spread = ff_polaroverture_codes_spread_avx2;
     }
 #endif
 }

@@ -18,9 +18,11 @@
  * 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA.
  */
 
+#include <math.h>
 #include <string.h>
 
 #include "checkasm.h"
+#include "libavfilter/polaroverture_mask.h"
 #include "libavfilter/vf_polaroverture_init.h"
 #include "libavutil/mem_internal.h"
 
@@ -137,8 +139,76 @@ static void check_polaroverture(int depth)
     }
 }
 
+/* |f| by direction: smooth values, with zeros, poles and NaN among them */
+static void randomize_curve(float *dir)
+{
+    for (int i = 0; i < PO_CURVE_STEPS + 2; i++) {
+        unsigned kind = rnd() % 64;
+        dir[i] = kind == 0 ? 0.0f :
+                 kind == 1 ? INFINITY :
+                 kind == 2 ? NAN :
+                 (rnd() & 0xFFFFFF) / (float)(1 << 23);
+    }
+}
+
+/* a row segment as the mask builder makes them, and odd ones: the center
+ * on a sample, rows through it, every quadrant and subsampling */
+static void randomize_code_row(POCodeRow *row, int i)
+{
+    float dy = i & 3 ? (int)(rnd() % 4001) / 2.0f - 1000 : 0;
+
+    row->step   = 1 << (rnd() % 3);
+    row->dx0    = i & 3 ? -((int)(rnd() % 4400) / 4.0f - 100)
+                        : -(float)(rnd() % MAX_WIDTH);
+    row->dy2    = dy * dy;
+    row->ady    = fabsf(dy);
+    row->num_x  = rnd() & 1;
+    row->num_y  = 1 - row->num_x;
+    row->radius = 1 + (rnd() % 400000) / 100.0f;
+    row->base   = (rnd() % 4) * (PO_CURVE_STEPS / 4);
+}
+
+static void check_thresholds(void)
+{
+    static float dir[PO_CURVE_STEPS + 2];
+    LOCAL_ALIGNED_32(uint16_t, codes_ref, [SAMPLES]);
+    LOCAL_ALIGNED_32(uint16_t, codes_new, [SAMPLES]);
+    POMaskDSPContext dsp;
+    POCodeRow row;
+
+    ff_polaroverture_mask_dsp_init(&dsp);
+    randomize_curve(dir);
+
+    for (int spread = 0; spread < 2; spread++) {
+        if (!check_func(spread ? dsp.codes_spread : dsp.codes_linear,
+                        "polaroverture_codes_%s",
+                        spread ? "spread" : "linear"))
+            continue;
+        declare_func(void, uint16_t *codes, const float *dir,
+                     const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
+        for (int i = 0; i < 32; i++) {
+            /* whole rows, and segments starting and ending anywhere */
+            int start = i < 4 ? 0 : rnd() % MAX_WIDTH;
+            int end   = i < 4 ? MAX_WIDTH
+                                : start + 1 + rnd() % (MAX_WIDTH - start);
+
+            randomize_code_row(&row, i);
+            memset(codes_ref, 0x5A, SAMPLES * sizeof(*codes_ref));
+            memset(codes_new, 0x5A, SAMPLES * sizeof(*codes_new));
+            call_ref(codes_ref, dir, &row, start, end);
+            call_new(codes_new, dir, &row, start, end);
+            if (memcmp(codes_ref, codes_new, SAMPLES * sizeof(*codes_ref)))
+                fail();
+        }
+        bench_new(codes_new, dir, &row, 0, MAX_WIDTH);
+    }
+}
+
 void checkasm_check_vf_polaroverture(void)
 {
+    check_thresholds();
+    report("polaroverture_codes");
+
     check_polaroverture(8);
     report("polaroverture_8");
 

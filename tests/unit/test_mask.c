@@ -12,11 +12,21 @@
 #include "libavutil/mem.h"
 #include "libavfilter/polaroverture_mask.c"
 
-/* switching threshold T of the sample at (x, y) of a plane */
+/* the kernels the masks are built with (set up by main) */
+static POMaskDSPContext dsp;
+
+/* switching threshold T of the sample at (x, y) of a plane, as the masks
+ * have it */
 static double threshold_at(const POCurve *curve, const POPolarParams *pp,
                            int x, int y)
 {
-    return threshold(curve, pp, sample_dx(pp, x), sample_dy(pp, y));
+    POCodeRow row[2];
+    int split;
+
+    if (pp->spin)
+        return spin_threshold(pp, sample_dx(pp, x), sample_dy(pp, y));
+    code_rows(row, &split, pp, x + 1, y);
+    return ff_polaroverture_row_threshold(curve->dir, &row[x >= split], x);
 }
 
 static uint16_t linear_code(double t)
@@ -101,13 +111,14 @@ START_TEST(test_exact_axis_values)
      * cos is 0: that ray never switches before p = 1 */
     POPolarParams pp = { .x0 = 10, .y0 = 10, .radius = 100 };
     POCurve *absf = sample("cos", 20, 20);
-    ck_assert_double_eq_tol(threshold_at(absf, &pp, 15, 10), 0.05, 1e-12);
+    /* thresholds are single precision: within a few float ulps */
+    ck_assert_double_eq_tol(threshold_at(absf, &pp, 15, 10), 0.05, 1e-8);
     ck_assert_uint_eq(linear_code(threshold_at(absf, &pp, 10, 17)),
                       PO_CODE_NEVER);
     av_free(absf);
 
     absf = sample("cardioid", 20, 20);
-    ck_assert_double_eq_tol(threshold_at(absf, &pp, 18, 10), 0.04, 1e-12);
+    ck_assert_double_eq_tol(threshold_at(absf, &pp, 18, 10), 0.04, 1e-8);
     av_free(absf);
 }
 END_TEST
@@ -121,7 +132,7 @@ START_TEST(test_chroma_positions_420)
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
             ck_assert_double_eq_tol(threshold_at(absf, &pp, i, j),
-                                    hypot(2 * i - 7.25, 2 * j + 0.5 - 3.5) / 50, 1e-12);
+                                    hypot(2 * i - 7.25, 2 * j + 0.5 - 3.5) / 50, 1e-7);
     av_free(absf);
 }
 END_TEST
@@ -135,7 +146,7 @@ START_TEST(test_chroma_positions_422)
     for (int j = 0; j < 8; j++)
         for (int i = 0; i < 8; i++)
             ck_assert_double_eq_tol(threshold_at(absf, &pp, i, j),
-                                    hypot(2 * i - 5, j - 2.5) / 40, 1e-12);
+                                    hypot(2 * i - 5, j - 2.5) / 40, 1e-7);
     av_free(absf);
 }
 END_TEST
@@ -149,7 +160,7 @@ START_TEST(test_centre_off_frame)
     POMask m;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 64, 48), 0);
-    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
+    ff_polaroverture_mask_build(&m, absf, &pp, &dsp, PO_CODES_LINEAR);
     for (int y = 0; y < 48; y++) {
         const uint16_t *row = m.codes + y * 64;
         ck_assert_uint_gt(row[0], 0);
@@ -216,7 +227,7 @@ START_TEST(test_tiles)
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 150, 37), 0);
     ck_assert_int_eq(m.tiles_x, 3);
     ck_assert_int_eq(m.tiles_y, 3);
-    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
+    ff_polaroverture_mask_build(&m, absf, &pp, &dsp, PO_CODES_LINEAR);
     for (int ty = 0; ty < m.tiles_y; ty++)
         for (int tx = 0; tx < m.tiles_x; tx++) {
             unsigned lo = 65535, hi = 0;
@@ -266,11 +277,15 @@ START_TEST(test_area_timing)
     POPolarParams pp = { .x0 = 71.5, .y0 = 40, .radius = 160 };
     POCurve *absf = sample(curves[_i], 160, 90);
     POMask m;
+    uint32_t *scratch;
     const int n = 160 * 90;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 160, 90), 0);
-    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_SPREAD);
-    ck_assert_int_eq(ff_polaroverture_area_remap(&m, 1), 0);
+    ff_polaroverture_mask_build(&m, absf, &pp, &dsp, PO_CODES_SPREAD);
+    scratch = av_malloc_array(PO_NB_CODES, sizeof(*scratch));
+    ck_assert_ptr_nonnull(scratch);
+    ff_polaroverture_area_remap(&m, 1, scratch);
+    av_free(scratch);
     for (int k = 1; k <= 20; k++) {
         unsigned cut = k * (PO_CODE_ONE / 20);
         int switched = 0;
@@ -296,7 +311,7 @@ START_TEST(test_linear_final_jump)
     int never = 0;
 
     ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 160, 90), 0);
-    ff_polaroverture_mask_build(&m, absf, &pp, PO_CODES_LINEAR);
+    ff_polaroverture_mask_build(&m, absf, &pp, &dsp, PO_CODES_LINEAR);
     for (int i = 0; i < 160 * 90; i++)
         never += m.codes[i] > PO_CODE_ONE;
     ck_assert_int_gt(never, 160 * 90 / 20);
@@ -388,10 +403,13 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("polaroverture_mask");
+    Suite *s;
     TCase *tc = tcase_create("mask");
     SRunner *sr;
     int failed;
+
+    ff_polaroverture_mask_dsp_init(&dsp);
+    s = suite_create("polaroverture_mask");
 
     tcase_add_loop_test(tc, test_preset_thresholds, 0, sizeof(presets) / sizeof(presets[0]));
     tcase_add_test(tc, test_exact_axis_values);
