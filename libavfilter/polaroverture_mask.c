@@ -125,17 +125,31 @@ static double diamond_theta(double d)
 }
 
 void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                   double h)
+                                   double h, int turning)
 {
+    const int quarter = PO_CURVE_STEPS / 4;
     double vars[3] = { 0, w, h };
 
+    /* diamond_theta() of 4 i / STEPS, whose atan2 is the same in each
+     * quadrant */
+    for (int j = 0; j < quarter; j++) {
+        double f = (double)j / quarter, a = atan2(f, 1 - f);
+        for (int q = 0; q < 4; q++) {
+            double theta = q * M_PI_2 + a;
+            vars[0] = theta > M_PI ? theta - 2 * M_PI : theta;
+            curve->dir[q * quarter + j] = fabs(av_expr_eval(expr, vars, NULL));
+        }
+    }
+    vars[0] = 0;
+    curve->dir[PO_CURVE_STEPS] = fabs(av_expr_eval(expr, vars, NULL));
+    curve->dir[PO_CURVE_STEPS + 1] = curve->dir[PO_CURVE_STEPS];
+
+    if (!turning)
+        return;
     for (int i = 0; i <= PO_CURVE_STEPS; i++) {
         vars[0] = -M_PI + i * (2 * M_PI / PO_CURVE_STEPS);
         curve->theta[i] = fabs(av_expr_eval(expr, vars, NULL));
-        vars[0] = diamond_theta(4.0 * i / PO_CURVE_STEPS);
-        curve->dir[i] = fabs(av_expr_eval(expr, vars, NULL));
     }
-    curve->dir[PO_CURVE_STEPS + 1] = curve->dir[PO_CURVE_STEPS];
 }
 
 /* a table over one turn at position u in [0, PO_CURVE_STEPS] */
@@ -397,6 +411,29 @@ void ff_polaroverture_mask_free(POMask *m)
     av_freep(&m->tile_max);
 }
 
+/* code range of a block of codes */
+static void block_range(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
+                        ptrdiff_t stride, ptrdiff_t rows, int cols)
+{
+    unsigned bmin = UINT16_MAX, bmax = 0;
+
+    for (ptrdiff_t y = 0; y < rows; y++)
+        for (int x = 0; x < cols; x++) {
+            bmin = FFMIN(bmin, codes[y * stride + x]);
+            bmax = FFMAX(bmax, codes[y * stride + x]);
+        }
+    *lo = bmin;
+    *hi = bmax;
+}
+
+static void tile_range_c(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
+                         ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles)
+{
+    for (ptrdiff_t t = 0; t < tiles; t++)
+        block_range(&lo[t], &hi[t], codes + t * PO_TILE_W, stride, rows,
+                    PO_TILE_W);
+}
+
 static void codes_linear_c(uint16_t *codes, const float *dir,
                            const POCodeRow *row, ptrdiff_t start,
                            ptrdiff_t end)
@@ -419,6 +456,7 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
 {
     dsp->codes_linear = codes_linear_c;
     dsp->codes_spread = codes_spread_c;
+    dsp->tile_range   = tile_range_c;
 
 #if ARCH_X86 && HAVE_X86ASM
     ff_polaroverture_mask_dsp_init_x86(dsp);
@@ -452,29 +490,18 @@ static void mask_row(POMask *m, const POCurve *curve, const POPolarParams *pp,
 }
 
 /* code ranges of tile row ty, from its codes */
-static void mask_tile_row(POMask *m, int ty)
+static void mask_tile_row(POMask *m, const POMaskDSPContext *dsp, int ty)
 {
     uint16_t *lo = m->tile_min + (size_t)ty * m->tiles_x;
     uint16_t *hi = m->tile_max + (size_t)ty * m->tiles_x;
-    int y1 = FFMIN((ty + 1) * PO_TILE_H, m->height);
+    const uint16_t *codes = m->codes + (size_t)ty * PO_TILE_H * m->width;
+    int rows = FFMIN(PO_TILE_H, m->height - ty * PO_TILE_H);
+    int full = m->width / PO_TILE_W;
 
-    for (int tx = 0; tx < m->tiles_x; tx++) {
-        lo[tx] = UINT16_MAX;
-        hi[tx] = 0;
-    }
-    for (int y = ty * PO_TILE_H; y < y1; y++) {
-        const uint16_t *row = m->codes + (size_t)y * m->width;
-        for (int tx = 0; tx < m->tiles_x; tx++) {
-            int x1 = FFMIN((tx + 1) * PO_TILE_W, m->width);
-            unsigned tmin = lo[tx], tmax = hi[tx];
-            for (int x = tx * PO_TILE_W; x < x1; x++) {
-                tmin = FFMIN(tmin, row[x]);
-                tmax = FFMAX(tmax, row[x]);
-            }
-            lo[tx] = tmin;
-            hi[tx] = tmax;
-        }
-    }
+    dsp->tile_range(lo, hi, codes, m->width, rows, full);
+    if (full < m->tiles_x)
+        block_range(&lo[full], &hi[full], codes + full * PO_TILE_W, m->width,
+                    rows, m->width - full * PO_TILE_W);
 }
 
 void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
@@ -487,7 +514,7 @@ void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
         for (int y = ty * PO_TILE_H; y < y1; y++)
             mask_row(m, curve, pp, dsp, map, y);
         /* while the tile row is still in the cache */
-        mask_tile_row(m, ty);
+        mask_tile_row(m, dsp, ty);
     }
 }
 

@@ -57,7 +57,8 @@
  * one division instead of an atan2, for the per-sample thresholds.
  */
 typedef struct POCurve {
-    float theta[PO_CURVE_STEPS + 1]; ///< at theta = -pi + 2 pi i / STEPS
+    /** at theta = -pi + 2 pi i / STEPS, for a turning curve only */
+    float theta[PO_CURVE_STEPS + 1];
     /** at diamond angle 4 i / STEPS; the last entry repeats the one before,
      * so that a lookup at diamond angle 4 reads no further */
     float dir[PO_CURVE_STEPS + 2];
@@ -212,6 +213,11 @@ typedef struct POMaskDSPContext {
     /** the same with ff_polaroverture_code_spread() */
     void (*codes_spread)(uint16_t *codes, const float *dir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
+    /** lo[t], hi[t]: smallest and largest of the codes of rows x
+     * PO_TILE_W samples at codes + t * PO_TILE_W, for t < tiles; rows are
+     * stride samples apart */
+    void (*tile_range)(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
+                       ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles);
 } POMaskDSPContext;
 
 /** The C kernels, or the CPU's SIMD ones. */
@@ -261,9 +267,10 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
                                  void *log_ctx);
 
-/** Sample |f| into both tables of a curve. */
+/** Sample |f| into the dir table of a curve, and into the theta table
+ * too if it turns (spin). */
 void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                   double h);
+                                   double h, int turning);
 
 /**
  * Build the reveal-time map of a curve turning by spin radians.

@@ -99,6 +99,10 @@ typedef struct PolarOvertureContext {
     int plane_mask[4];          ///< index into masks[] of each plane
     int nb_masks;
     POMask masks[2];            ///< full resolution, subsampled chroma
+    /* scratch of the mask builds, kept so that a command does not map
+     * fresh memory */
+    POCurve *curve_tab;
+    uint32_t *area_scratch;
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
     int hard;                   ///< per frame: a hard switch at hard_cut
@@ -304,6 +308,8 @@ static av_cold void uninit(AVFilterContext *ctx)
     av_expr_free(s->curve);
     s->curve = NULL;
     free_masks(s->masks);
+    av_freep(&s->curve_tab);
+    av_freep(&s->area_scratch);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
     av_frame_free(&s->main_pending);
@@ -367,9 +373,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POSpinMap spin = { NULL };
-    POCurve *curve_tab;
     POMask fresh[2] = { { 0 } };
-    uint32_t *area_scratch = NULL;
     int has_direction;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
@@ -382,27 +386,28 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     if (ret < 0)
         return ret;
 
-    curve_tab = av_malloc(sizeof(*curve_tab));
-    if (!curve_tab)
-        return AVERROR(ENOMEM);
-    ff_polaroverture_curve_sample(curve_tab, curve, w, h);
-    has_direction = curve_has_direction(curve_tab);
+    if (!s->curve_tab) {
+        s->curve_tab = av_malloc(sizeof(*s->curve_tab));
+        if (!s->curve_tab)
+            return AVERROR(ENOMEM);
+    }
+    if (s->timing == PO_TIMING_AREA && !s->area_scratch) {
+        s->area_scratch = av_malloc_array(PO_NB_CODES,
+                                          sizeof(*s->area_scratch));
+        if (!s->area_scratch)
+            return AVERROR(ENOMEM);
+    }
+    ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, s->spin != 0);
+    has_direction = curve_has_direction(s->curve_tab);
     if (!has_direction)
         av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every "
                "direction: nothing switches before the transition ends, which "
                "is a cut\n");
     if (s->spin) {
-        ret = ff_polaroverture_spin_init(&spin, curve_tab, s->spin);
+        ret = ff_polaroverture_spin_init(&spin, s->curve_tab, s->spin);
         if (ret < 0)
             goto end;
         pp.spin = &spin;
-    }
-    if (s->timing == PO_TIMING_AREA) {
-        area_scratch = av_malloc_array(PO_NB_CODES, sizeof(*area_scratch));
-        if (!area_scratch) {
-            ret = AVERROR(ENOMEM);
-            goto end;
-        }
     }
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
@@ -420,7 +425,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
     }
 
     for (int i = 0; i < s->nb_masks; i++) {
-        MaskJob job = { .mask = &masks[i], .curve = curve_tab, .pp = &pp,
+        MaskJob job = { .mask = &masks[i], .curve = s->curve_tab, .pp = &pp,
                         .dsp = &s->mask_dsp, .codes = codes };
 
         if (fresh[i].codes) {
@@ -437,16 +442,14 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition "
                "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
                "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
-    if (area_scratch)
-        ff_polaroverture_area_remap(masks, s->nb_masks, area_scratch);
+    if (s->timing == PO_TIMING_AREA)
+        ff_polaroverture_area_remap(masks, s->nb_masks, s->area_scratch);
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
     ret = 0;
 end:
     ff_polaroverture_spin_free(&spin);
-    av_free(area_scratch);
-    av_free(curve_tab);
     return ret;
 }
 

@@ -427,4 +427,50 @@ INIT_YMM avx2
 THRESHOLD_CODES linear
 THRESHOLD_CODES spread
 
+; lo[t], hi[t] = the smallest and largest code of rows x 64 codes at
+; codes + 64 t, rows stride codes apart, for t < tiles (rows >= 1)
+INIT_YMM avx2
+cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
+                                           tiles, y, ptr
+    add      strideq, strideq           ; bytes
+    pcmpeqw       m5, m5
+    test      tilesq, tilesq
+    jz .end
+.tile:
+    mova          m0, m5                ; min
+    pxor          m1, m1                ; max
+    mov         ptrq, codesq
+    mov           yq, rowsq
+.row:
+%assign i 0
+%rep 4
+    movu          m2, [ptrq + i]
+    pminuw        m0, m2
+    pmaxuw        m1, m2
+%assign i i + mmsize
+%endrep
+    add         ptrq, strideq
+    dec           yq
+    jnz .row
+    vextracti128 xm2, m0, 1
+    pminuw       xm0, xm2
+    phminposuw   xm0, xm0
+    movd         r6d, xm0
+    mov       [loq], r6w
+    ; the largest is the complement of the smallest complement
+    vextracti128 xm2, m1, 1
+    pmaxuw       xm1, xm2
+    pxor         xm1, xm5
+    phminposuw   xm1, xm1
+    movd         r6d, xm1
+    not          r6d
+    mov       [hiq], r6w
+    add          loq, 2
+    add          hiq, 2
+    add       codesq, 2 * 64
+    dec       tilesq
+    jnz .tile
+.end:
+    RET
+
 %endif ; ARCH_X86_64

@@ -88,6 +88,9 @@ void ff_polaroverture_codes_linear_avx2(uint16_t *codes, const float *dir,
 void ff_polaroverture_codes_spread_avx2(uint16_t *codes, const float *dir,
                                         const POCodeRow *row, ptrdiff_t start,
                                         ptrdiff_t end);
+void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
+                                      const uint16_t *codes, ptrdiff_t stride,
+                                      ptrdiff_t rows, ptrdiff_t tiles);
 
 av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
 {
@@ -97,6 +100,7 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
     if (EXTERNAL_AVX2_FAST(cpu_flags)) {
         dsp->codes_linear = ff_polaroverture_codes_linear_avx2;
         dsp->codes_spread = ff_polaroverture_codes_spread_avx2;
+        dsp->tile_range   = ff_polaroverture_tile_range_avx2;
     }
 #endif
 }

@@ -202,6 +202,41 @@ static void check_thresholds(void)
         }
         bench_new(codes_new, dir, &row, 0, MAX_WIDTH);
     }
+
+    if (check_func(dsp.tile_range, "polaroverture_tile_range")) {
+        declare_func(void, uint16_t *lo, uint16_t *hi, const uint16_t *codes,
+                     ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles);
+        enum { TILES = MAX_WIDTH / PO_TILE_W };
+        LOCAL_ALIGNED_32(uint16_t, lo_ref, [TILES + 1]);
+        LOCAL_ALIGNED_32(uint16_t, hi_ref, [TILES + 1]);
+        LOCAL_ALIGNED_32(uint16_t, lo_new, [TILES + 1]);
+        LOCAL_ALIGNED_32(uint16_t, hi_new, [TILES + 1]);
+        static uint16_t codes[PO_TILE_H * MAX_WIDTH + 16];
+
+        for (int i = 0; i < 16; i++) {
+            /* any number of rows and tiles, codes spanning all or a few
+             * values, at any misalignment */
+            int rows  = 1 + rnd() % PO_TILE_H;
+            int tiles = i ? rnd() % (TILES + 1) : TILES;
+            int shift = rnd() % 16;
+            int stride = tiles * PO_TILE_W +
+                         rnd() % (MAX_WIDTH - tiles * PO_TILE_W + 1);
+            unsigned mask = i & 1 ? 0xFFFF : 0x00FF;
+
+            for (int k = 0; k < FF_ARRAY_ELEMS(codes); k++)
+                codes[k] = i & 2 ? 0xFF00 | (rnd() & mask) : rnd() & mask;
+            memset(lo_ref, 0x5A, (TILES + 1) * 2);
+            memset(hi_ref, 0x5A, (TILES + 1) * 2);
+            memset(lo_new, 0x5A, (TILES + 1) * 2);
+            memset(hi_new, 0x5A, (TILES + 1) * 2);
+            call_ref(lo_ref, hi_ref, codes + shift, stride, rows, tiles);
+            call_new(lo_new, hi_new, codes + shift, stride, rows, tiles);
+            if (memcmp(lo_ref, lo_new, (TILES + 1) * 2) ||
+                memcmp(hi_ref, hi_new, (TILES + 1) * 2))
+                fail();
+        }
+        bench_new(lo_new, hi_new, codes, MAX_WIDTH, PO_TILE_H, TILES);
+    }
 }
 
 void checkasm_check_vf_polaroverture(void)

@@ -41,7 +41,7 @@ static POCurve *sample(const char *curve, double w, double h)
 
     ck_assert_ptr_nonnull(absf);
     ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL), 0);
-    ff_polaroverture_curve_sample(absf, e, w, h);
+    ff_polaroverture_curve_sample(absf, e, w, h, 1);
     av_expr_free(e);
     return absf;
 }
