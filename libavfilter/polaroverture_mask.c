@@ -107,15 +107,6 @@ int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
     return ret;
 }
 
-/* The diamond angle of a direction: 0..4 over the turn, in quadrants of 1,
- * monotonic in theta; (dx, dy) must not both be 0. */
-static inline double diamond(double dx, double dy)
-{
-    if (dy >= 0)
-        return dx >= 0 ? dy / (dx + dy) : 1 - dx / (dy - dx);
-    return dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
-}
-
 /* theta in (-pi, pi] of a diamond angle */
 static double diamond_theta(double d)
 {
@@ -184,120 +175,64 @@ static double wrap_angle(double a)
 }
 
 av_cold int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
-                                      double spin)
+                                      double spin, double rho_max)
 {
-    sm->reach = av_malloc_array((size_t)PO_SPIN_THETAS * (PO_SPIN_STEPS + 1),
-                                sizeof(*sm->reach));
-    if (!sm->reach)
-        return AVERROR(ENOMEM);
+    const int stride = PO_SPIN_RHOS + 2;
+    float reach[PO_SPIN_STEPS + 1];
+
+    sm->rho_max = rho_max;
+    if (!sm->reveal) {
+        sm->reveal = av_malloc_array((size_t)(PO_SPIN_THETAS + 2) * stride,
+                                     sizeof(*sm->reveal));
+        if (!sm->reveal)
+            return AVERROR(ENOMEM);
+    }
 
     for (int i = 0; i < PO_SPIN_THETAS; i++) {
-        float *row = sm->reach + (size_t)i * (PO_SPIN_STEPS + 1);
+        float *out = sm->reveal + (size_t)i * stride;
         double theta = diamond_theta(4.0 * i / PO_SPIN_THETAS);
         double best = 0;
+        int k = 1;
 
-        row[0] = 0;
-        for (int k = 1; k <= PO_SPIN_STEPS; k++) {
-            double p = (double)k / PO_SPIN_STEPS;
+        /* how far the turning curve has reached in this direction by
+         * step n */
+        reach[0] = 0;
+        for (int n = 1; n <= PO_SPIN_STEPS; n++) {
+            double p = (double)n / PO_SPIN_STEPS;
             double f = curve_lookup(curve, wrap_angle(theta - spin * p));
             if (p * f > best)   /* false for NaN */
                 best = p * f;
-            row[k] = best;
+            reach[n] = best;
         }
+        /* inverted: the first step reaching rho, interpolated, for rising
+         * rho */
+        out[0] = 0;
+        for (int j = 1; j <= PO_SPIN_RHOS; j++) {
+            double rho = rho_max * j / PO_SPIN_RHOS;
+            while (k <= PO_SPIN_STEPS && !(reach[k] >= rho))
+                k++;
+            out[j] = k > PO_SPIN_STEPS ? INFINITY :
+                     (k - 1 + (rho - reach[k - 1]) /
+                              (reach[k] - reach[k - 1])) / PO_SPIN_STEPS;
+        }
+        out[PO_SPIN_RHOS + 1] = out[PO_SPIN_RHOS];
     }
+    /* diamond angle 4 is 0 again */
+    memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * stride, sm->reveal,
+           2 * stride * sizeof(*sm->reveal));
     return 0;
 }
 
 void ff_polaroverture_spin_free(POSpinMap *sm)
 {
-    av_freep(&sm->reach);
-}
-
-/* first p on one direction's running maximum, interpolated between steps */
-static double reveal_on_row(const float *row, double rho)
-{
-    int lo = 0, hi = PO_SPIN_STEPS;
-
-    if (rho <= 0)
-        return 0;
-    if (!(row[hi] >= rho))
-        return INFINITY;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) >> 1;
-        if (row[mid] >= rho)
-            hi = mid;
-        else
-            lo = mid;
-    }
-    return (lo + (rho - row[lo]) / (row[hi] - row[lo])) / PO_SPIN_STEPS;
-}
-
-/* first progress at which a sample in the direction of diamond angle dir
- * (0..4, see POCurve), at r / R = rho, is inside the turning curve */
-static double spin_reveal(const POSpinMap *sm, double dir, double rho)
-{
-    double u = dir * (PO_SPIN_THETAS / 4.0);
-    int i = av_clip((int)floor(u), 0, PO_SPIN_THETAS - 1);
-    double frac = av_clipd(u - i, 0, 1);
-    double t0 = reveal_on_row(sm->reach + (size_t)i * (PO_SPIN_STEPS + 1), rho);
-    double t1 = reveal_on_row(sm->reach + (size_t)((i + 1) % PO_SPIN_THETAS) *
-                              (PO_SPIN_STEPS + 1), rho);
-
-    if (!isfinite(t0) || !isfinite(t1))
-        return frac < 0.5 ? t0 : t1;
-    return t0 + (t1 - t0) * frac;
-}
-
-/* the diamond angle of a direction folded as the angle option says */
-static double fold_diamond(const POPolarParams *pp, double dx, double dy)
-{
-    double d = dx || dy ? diamond(dx, dy) : 0;
-
-    if (pp->half_angle) {
-        /* the paper's atan(dy / dx): the opposite half-turn folded over */
-        if (d > 1 && d < 3)
-            d += 2;
-        if (d >= 4)
-            d -= 4;
-    }
-    return d;
-}
-
-/* threshold of a sample of a turning curve */
-static double spin_threshold(const POPolarParams *pp, double dx, double dy)
-{
-    return spin_reveal(pp->spin, fold_diamond(pp, dx, dy),
-                       sqrt(dx * dx + dy * dy) / pp->radius);
+    av_freep(&sm->reveal);
 }
 
 /* Chroma samples sit where MPEG-2 and H.264 put them by default:
- * left-sited horizontally, centered vertically. */
-static inline double sample_dx(const POPolarParams *pp, int x)
-{
-    return (double)x * (1 << pp->log2_sx) - pp->x0;
-}
-
+ * left-sited horizontally (see POCodeRow.dx0), centered vertically. */
 static inline double sample_dy(const POPolarParams *pp, int y)
 {
     return (y + 0.5) * (1 << pp->log2_sy) - 0.5 - pp->y0;
-}
-
-static av_always_inline uint16_t map_code(enum POCodeMap map, double t)
-{
-    double v;
-    int c;
-
-    if (map == PO_CODES_SPREAD) {
-        if (!(t < INFINITY))
-            return PO_CODE_NEVER;
-        v = t <= 0 ? 0 : t / (1 + t) * (PO_CODE_NEVER - 1);
-    } else {
-        if (!(t <= PO_T_MAX))
-            return PO_CODE_NEVER;
-        v = t <= 0 ? 0 : t * PO_CODE_ONE;
-    }
-    c = (int)v;     /* ceil, without the libm call */
-    return c + (c < v);
 }
 
 /* sample x's dx as the kernels compute it */
@@ -313,17 +248,23 @@ static inline float row_dx(const POCodeRow *row, int x)
 static void code_rows(POCodeRow row[2], int *split, const POPolarParams *pp,
                       int width, int y)
 {
-    const int quarter = PO_CURVE_STEPS / 4;
+    const int quarter = (pp->spin ? PO_SPIN_THETAS : PO_CURVE_STEPS) / 4;
     float dy = sample_dy(pp, y);
     int lo = 0, hi = width;
     POCodeRow common = {
-        .dx0    = -pp->x0,
-        .step   = 1 << pp->log2_sx,
-        .dy2    = dy * dy,
-        .ady    = fabsf(dy),
-        .radius = pp->radius,
+        .dx0     = -pp->x0,
+        .step    = 1 << pp->log2_sx,
+        .dy2     = dy * dy,
+        .ady     = fabsf(dy),
+        .radius  = pp->radius,
+        .quarter = quarter,
     };
 
+    if (pp->spin) {
+        common.rho_scale  = PO_SPIN_RHOS / (pp->radius * pp->spin->rho_max);
+        common.rho_last   = PO_SPIN_RHOS;
+        common.rho_stride = PO_SPIN_RHOS + 2;
+    }
     row[0] = row[1] = common;
     /* diamond angles: 0..1 right and down (y grows downwards), 1..2 left
      * and down, 2..3 left and up, 3..4 right and up; half folds the left
@@ -351,33 +292,50 @@ static void code_rows(POCodeRow row[2], int *split, const POPolarParams *pp,
     *split = lo;
 }
 
+void ff_polaroverture_area_count(const POMask *luma, int y0, int y1,
+                                 uint32_t *count)
+{
+    const uint16_t *codes = luma->codes + (size_t)y0 * luma->width;
+
+    for (size_t i = 0; i < (size_t)(y1 - y0) * luma->width; i++)
+        count[codes[i]]++;
+}
+
+void ff_polaroverture_area_ranks(uint32_t *count, size_t n)
+{
+    uint64_t below = 0;
+
+    for (int c = 0; c < PO_NB_CODES; c++) {
+        below += count[c];
+        count[c] = (below * PO_CODE_ONE + n - 1) / n;
+    }
+}
+
+void ff_polaroverture_area_apply(POMask *m, const uint32_t *rank, int ty0,
+                                 int ty1)
+{
+    uint16_t *codes = m->codes + (size_t)ty0 * PO_TILE_H * m->width;
+    size_t n = (size_t)(FFMIN(ty1 * PO_TILE_H, m->height) - ty0 * PO_TILE_H) *
+               m->width;
+
+    for (size_t k = 0; k < n; k++)
+        codes[k] = rank[codes[k]];
+    /* the rank is monotonic, so tile extremes map to tile extremes */
+    for (int k = ty0 * m->tiles_x; k < ty1 * m->tiles_x; k++) {
+        m->tile_min[k] = rank[m->tile_min[k]];
+        m->tile_max[k] = rank[m->tile_max[k]];
+    }
+}
+
 void ff_polaroverture_area_remap(POMask *masks, int nb_masks,
                                  uint32_t *scratch)
 {
-    const POMask *luma = masks;
-    size_t n = (size_t)luma->width * luma->height;
-    uint64_t below = 0;
-    uint32_t *rank = scratch;
-
     memset(scratch, 0, PO_NB_CODES * sizeof(*scratch));
-    for (size_t i = 0; i < n; i++)
-        scratch[luma->codes[i]]++;
-    /* each count becomes its code's rank */
-    for (int c = 0; c < PO_NB_CODES; c++) {
-        below += scratch[c];
-        rank[c] = (uint16_t)((below * PO_CODE_ONE + n - 1) / n);
-    }
-
-    /* the rank is monotonic, so tile extremes map to tile extremes */
-    for (int i = 0; i < nb_masks; i++) {
-        POMask *m = &masks[i];
-        for (size_t k = 0; k < (size_t)m->width * m->height; k++)
-            m->codes[k] = rank[m->codes[k]];
-        for (int k = 0; k < m->tiles_x * m->tiles_y; k++) {
-            m->tile_min[k] = rank[m->tile_min[k]];
-            m->tile_max[k] = rank[m->tile_max[k]];
-        }
-    }
+    ff_polaroverture_area_count(masks, 0, masks->height, scratch);
+    ff_polaroverture_area_ranks(scratch,
+                                (size_t)masks->width * masks->height);
+    for (int i = 0; i < nb_masks; i++)
+        ff_polaroverture_area_apply(&masks[i], scratch, 0, masks[i].tiles_y);
 }
 
 int ff_polaroverture_mask_alloc(POMask *m, int width, int height)
@@ -434,29 +392,31 @@ static void tile_range_c(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
                     PO_TILE_W);
 }
 
-static void codes_linear_c(uint16_t *codes, const float *dir,
-                           const POCodeRow *row, ptrdiff_t start,
-                           ptrdiff_t end)
-{
-    for (ptrdiff_t x = start; x < end; x++)
-        codes[x] = ff_polaroverture_code_linear(
-                       ff_polaroverture_row_threshold(dir, row, x));
+#define CODES_C(name, threshold, code)                                      \
+static void codes_##name##_c(uint16_t *codes, const float *table,           \
+                             const POCodeRow *row, ptrdiff_t start,         \
+                             ptrdiff_t end)                                 \
+{                                                                           \
+    for (ptrdiff_t x = start; x < end; x++)                                 \
+        codes[x] = code(threshold(table, row, x));                          \
 }
 
-static void codes_spread_c(uint16_t *codes, const float *dir,
-                           const POCodeRow *row, ptrdiff_t start,
-                           ptrdiff_t end)
-{
-    for (ptrdiff_t x = start; x < end; x++)
-        codes[x] = ff_polaroverture_code_spread(
-                       ff_polaroverture_row_threshold(dir, row, x));
-}
+#define THRESHOLD   ff_polaroverture_row_threshold
+#define REVEAL      ff_polaroverture_row_reveal
+#define LINEAR      ff_polaroverture_code_linear
+#define SPREAD      ff_polaroverture_code_spread
+CODES_C(linear,      THRESHOLD, LINEAR)
+CODES_C(spread,      THRESHOLD, SPREAD)
+CODES_C(spin_linear, REVEAL,    LINEAR)
+CODES_C(spin_spread, REVEAL,    SPREAD)
 
 av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
 {
-    dsp->codes_linear = codes_linear_c;
-    dsp->codes_spread = codes_spread_c;
-    dsp->tile_range   = tile_range_c;
+    dsp->codes_linear      = codes_linear_c;
+    dsp->codes_spread      = codes_spread_c;
+    dsp->codes_spin_linear = codes_spin_linear_c;
+    dsp->codes_spin_spread = codes_spin_spread_c;
+    dsp->tile_range        = tile_range_c;
 
 #if ARCH_X86 && HAVE_X86ASM
     ff_polaroverture_mask_dsp_init_x86(dsp);
@@ -468,25 +428,21 @@ static void mask_row(POMask *m, const POCurve *curve, const POPolarParams *pp,
                      const POMaskDSPContext *dsp, enum POCodeMap map, int y)
 {
     uint16_t *codes = m->codes + (size_t)y * m->width;
+    const float *table = pp->spin ? pp->spin->reveal : curve->dir;
+    void (*kernel)(uint16_t *codes, const float *table, const POCodeRow *row,
+                   ptrdiff_t start, ptrdiff_t end);
     POCodeRow row[2];
     int split;
 
-    if (pp->spin) {
-        double dy = sample_dy(pp, y);
-        for (int x = 0; x < m->width; x++)
-            codes[x] = map_code(map, spin_threshold(pp, sample_dx(pp, x), dy));
-        return;
-    }
+    if (map == PO_CODES_SPREAD)
+        kernel = pp->spin ? dsp->codes_spin_spread : dsp->codes_spread;
+    else
+        kernel = pp->spin ? dsp->codes_spin_linear : dsp->codes_linear;
     code_rows(row, &split, pp, m->width, y);
-    for (int i = 0; i < 2; i++) {
-        int start = i ? split : 0, end = i ? m->width : split;
-        if (start == end)
-            continue;
-        if (map == PO_CODES_SPREAD)
-            dsp->codes_spread(codes, curve->dir, &row[i], start, end);
-        else
-            dsp->codes_linear(codes, curve->dir, &row[i], start, end);
-    }
+    if (split > 0)
+        kernel(codes, table, &row[0], 0, split);
+    if (split < m->width)
+        kernel(codes, table, &row[1], split, m->width);
 }
 
 /* code ranges of tile row ty, from its codes */

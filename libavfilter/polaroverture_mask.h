@@ -88,20 +88,29 @@ typedef struct POCurve {
 
 /**
  * The rotational overture: the curve turns by spin * p. A sample is revealed
- * at the first p at which r <= p * R * |f(theta - spin * p)|; per direction
- * theta the running maximum of p * |f(theta - spin * p)| over p turns that
- * into a lookup, so spin costs nothing per frame.
+ * at the first p at which r <= p * R * |f(theta - spin * p)|. Per direction
+ * theta, the running maximum of p * |f(theta - spin * p)| over PO_SPIN_STEPS
+ * steps of p, inverted, gives the reveal time of every r / R; the map holds
+ * it for PO_SPIN_RHOS + 1 values of r / R from 0 to the farthest sample, so
+ * that a sample's threshold is a lookup as without spin and spin costs
+ * nothing per frame.
  */
 #ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
 #define PO_SPIN_THETAS  64
 #define PO_SPIN_STEPS   32
+#define PO_SPIN_RHOS    32
 #else
 #define PO_SPIN_THETAS  2048
 #define PO_SPIN_STEPS   256
+#define PO_SPIN_RHOS    512
 #endif
 
 typedef struct POSpinMap {
-    float *reach;       ///< PO_SPIN_THETAS rows of PO_SPIN_STEPS + 1 maxima
+    /** PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
+     * first two), of PO_SPIN_RHOS + 2 reveal times, +inf for never, at r / R
+     * = rho_max j / PO_SPIN_RHOS (the last repeats the one before) */
+    float *reveal;
+    double rho_max;     ///< r / R of the last column
 } POSpinMap;
 
 /** Where a plane's samples sit and how the polar coordinates are taken. */
@@ -139,7 +148,7 @@ typedef struct POMask {
  * the center, for the threshold kernels. They work in single precision, C
  * and SIMD alike, in the order ff_polaroverture_row_threshold() gives, so
  * that both return the same codes.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 28.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 44.
  */
 typedef struct POCodeRow {
     float dx0;          ///< dx of the row's sample 0
@@ -150,37 +159,83 @@ typedef struct POCodeRow {
      * (num_x |dx| + num_y |dy|) / (|dx| + |dy|); one of the two is 1. */
     float num_x, num_y;
     float radius;       ///< R
-    int base;           ///< dir table index of the quadrant's start
+    int base;           ///< table row or entry of the quadrant's start
+    float quarter;      ///< table rows or entries per quadrant
+    /* a turning curve's map (POSpinMap) only */
+    float rho_scale;    ///< map columns per luma pixel of r
+    float rho_last;     ///< PO_SPIN_RHOS, the column of rho_max
+    int rho_stride;     ///< PO_SPIN_RHOS + 2, the map's row length
 } POCodeRow;
 
 /**
+ * v0 and v1 mixed by frac, or the nearest of the two where one is infinite
+ * or undefined (interpolating across a pole or a gap would invent values).
+ */
+static av_always_inline float ff_polaroverture_lerp(float v0, float v1,
+                                                    float frac)
+{
+    if (isfinite(v0) && isfinite(v1))
+        return v0 + (v1 - v0) * frac;
+    return frac < 0.5f ? v0 : v1;
+}
+
+/**
+ * Distance r of sample x of a row from the center, and its diamond angle
+ * within the quadrant in table steps, u in [0, quarter]. quarter is a power
+ * of two, so that the kernels may scale before dividing.
+ */
+static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
+                                                         ptrdiff_t x, float *u)
+{
+    float dx = (float)x * row->step + row->dx0;
+    float ax = fabsf(dx);
+    float s = ax + row->ady;
+
+    /* the center itself: any direction will do */
+    *u = s > 0 ? (ax * row->num_x + row->ady * row->num_y) * row->quarter / s
+               : 0;
+    return sqrtf(dx * dx + row->dy2);
+}
+
+/**
  * Switching threshold T of sample x of a row: r / (R |f|), |f| interpolated
- * from the dir table (the nearest entry next to a pole or an undefined
- * value); +inf where |f| is 0 or undefined.
+ * from the dir table; +inf where |f| is 0 or undefined.
  */
 static av_always_inline float
 ff_polaroverture_row_threshold(const float *dir, const POCodeRow *row,
                                ptrdiff_t x)
 {
-    float dx = (float)x * row->step + row->dx0;
-    float ax = fabsf(dx);
-    float r = sqrtf(dx * dx + row->dy2);
-    float s = ax + row->ady;
-    float num = ax * row->num_x + row->ady * row->num_y;
-    /* the center itself: any direction will do */
-    float q = s > 0 ? num / s : 0;
-    float u = q * (PO_CURVE_STEPS / 4);
+    float u, r = ff_polaroverture_row_polar(row, x, &u);
     int iu = (int)u;
-    float frac = u - (float)iu;
-    float v0 = dir[row->base + iu], v1 = dir[row->base + iu + 1], f;
+    const float *v = dir + row->base + iu;
+    float f = ff_polaroverture_lerp(v[0], v[1], u - (float)iu);
 
-    if (isfinite(v0) && isfinite(v1))
-        f = v0 + (v1 - v0) * frac;
-    else
-        f = frac < 0.5f ? v0 : v1;
     if (!(f > 0))
         return INFINITY;
     return r / (row->radius * f);
+}
+
+/**
+ * Reveal time of sample x of a row under a turning curve: the map
+ * interpolated in r, then between the two nearest directions.
+ */
+static av_always_inline float
+ff_polaroverture_row_reveal(const float *reveal, const POCodeRow *row,
+                            ptrdiff_t x)
+{
+    float u, r = ff_polaroverture_row_polar(row, x, &u);
+    float w = r * row->rho_scale;
+    int iu = (int)u, iw;
+    const float *v;
+
+    w = w < row->rho_last ? w : row->rho_last;
+    iw = (int)w;
+    v = reveal + (ptrdiff_t)(row->base + iu) * row->rho_stride + iw;
+    return ff_polaroverture_lerp(
+               ff_polaroverture_lerp(v[0], v[1], w - (float)iw),
+               ff_polaroverture_lerp(v[row->rho_stride],
+                                     v[row->rho_stride + 1], w - (float)iw),
+               u - (float)iu);
 }
 
 /** ceil(v) of 0 <= v < 2^31, without the libm call */
@@ -213,6 +268,13 @@ typedef struct POMaskDSPContext {
     /** the same with ff_polaroverture_code_spread() */
     void (*codes_spread)(uint16_t *codes, const float *dir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
+    /** the same for a turning curve: T is ff_polaroverture_row_reveal() */
+    void (*codes_spin_linear)(uint16_t *codes, const float *reveal,
+                              const POCodeRow *row, ptrdiff_t start,
+                              ptrdiff_t end);
+    void (*codes_spin_spread)(uint16_t *codes, const float *reveal,
+                              const POCodeRow *row, ptrdiff_t start,
+                              ptrdiff_t end);
     /** lo[t], hi[t]: smallest and largest of the codes of rows x
      * PO_TILE_W samples at codes + t * PO_TILE_W, for t < tiles; rows are
      * stride samples apart */
@@ -273,11 +335,13 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
                                    double h, int turning);
 
 /**
- * Build the reveal-time map of a curve turning by spin radians.
+ * Build the reveal-time map of a curve turning by spin radians, for samples
+ * up to rho_max R from the center into a zeroed map or over one built
+ * before.
  * @return 0 or AVERROR(ENOMEM)
  */
 int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
-                               double spin);
+                               double spin, double rho_max);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);
 
@@ -290,6 +354,16 @@ void ff_polaroverture_spin_free(POSpinMap *sm);
  */
 void ff_polaroverture_area_remap(POMask *masks, int nb_masks,
                                  uint32_t *scratch);
+
+/** The steps of ff_polaroverture_area_remap(), for slices: add the counts
+ * of the codes of luma rows [y0, y1) to count[PO_NB_CODES]... */
+void ff_polaroverture_area_count(const POMask *luma, int y0, int y1,
+                                 uint32_t *count);
+/** ...turn the counts of all n luma samples into ranks... */
+void ff_polaroverture_area_ranks(uint32_t *count, size_t n);
+/** ...and replace the codes of tile rows [ty0, ty1) of a mask by them. */
+void ff_polaroverture_area_apply(POMask *m, const uint32_t *rank, int ty0,
+                                 int ty1);
 
 /**
  * Allocate a mask of width x height samples.

@@ -102,7 +102,12 @@ typedef struct PolarOvertureContext {
     /* scratch of the mask builds, kept so that a command does not map
      * fresh memory */
     POCurve *curve_tab;
-    uint32_t *area_scratch;
+    int curve_tab_valid;        ///< curve_tab holds the curve in use
+    int curve_tab_theta;        ///< and its theta table
+    int has_direction;          ///< the curve is positive somewhere
+    uint32_t *area_scratch;     ///< PO_NB_CODES counts per slice
+    int area_jobs;
+    POSpinMap spin_map;
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
     int hard;                   ///< per frame: a hard switch at hard_cut
@@ -310,6 +315,7 @@ static av_cold void uninit(AVFilterContext *ctx)
     free_masks(s->masks);
     av_freep(&s->curve_tab);
     av_freep(&s->area_scratch);
+    ff_polaroverture_spin_free(&s->spin_map);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
     av_frame_free(&s->main_pending);
@@ -343,6 +349,50 @@ typedef struct MaskJob {
     enum POCodeMap codes;
 } MaskJob;
 
+static int area_count_slice(AVFilterContext *ctx, void *arg, int jobnr,
+                            int nb_jobs)
+{
+    PolarOvertureContext *s = ctx->priv;
+    uint32_t *count = s->area_scratch + (size_t)jobnr * PO_NB_CODES;
+    int h = s->masks[0].height;
+
+    memset(count, 0, PO_NB_CODES * sizeof(*count));
+    ff_polaroverture_area_count(&s->masks[0], ff_slice_pos(h, jobnr, nb_jobs),
+                                ff_slice_pos(h, jobnr + 1, nb_jobs), count);
+    return 0;
+}
+
+static int area_apply_slice(AVFilterContext *ctx, void *arg, int jobnr,
+                            int nb_jobs)
+{
+    PolarOvertureContext *s = ctx->priv;
+    POMask *m = arg;
+
+    ff_polaroverture_area_apply(m, s->area_scratch,
+                                ff_slice_pos(m->tiles_y, jobnr, nb_jobs),
+                                ff_slice_pos(m->tiles_y, jobnr + 1, nb_jobs));
+    return 0;
+}
+
+/** Area timing for the masks in the context, in slices: counts per slice,
+ * summed in a fixed order, so that the ranks do not depend on threads. */
+static void area_remap(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    int jobs = FFMIN(s->area_jobs, s->masks[0].height);
+    uint32_t *count = s->area_scratch;
+
+    ff_filter_execute(ctx, area_count_slice, NULL, NULL, jobs);
+    for (int j = 1; j < jobs; j++)
+        for (int c = 0; c < PO_NB_CODES; c++)
+            count[c] += count[(size_t)j * PO_NB_CODES + c];
+    ff_polaroverture_area_ranks(count, (size_t)s->masks[0].width *
+                                       s->masks[0].height);
+    for (int i = 0; i < s->nb_masks; i++)
+        ff_filter_execute(ctx, area_apply_slice, &s->masks[i], NULL,
+                          FFMIN(s->area_jobs, s->masks[i].tiles_y));
+}
+
 static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const MaskJob *job = arg;
@@ -357,13 +407,15 @@ static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 
 /**
  * Compute the masks of every plane geometry for the current options and
- * the given curve into masks[], reusing their buffers where the size fits.
- * Everything that can fail comes before the first code is written, so that
- * a failure leaves masks[] as they were.
+ * the given curve, reusing their buffers where the size fits. new_curve:
+ * curve is not the one sampled before. Everything that can fail comes
+ * before the first code is written, so that a failure leaves the masks as
+ * they were.
  */
-static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
+static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
 {
     PolarOvertureContext *s = ctx->priv;
+    POMask *masks = s->masks;
     AVFilterLink *outlink = ctx->outputs[0];
     const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(outlink->format);
     int w = outlink->w, h = outlink->h;
@@ -372,9 +424,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         .radius     = s->reach * FFMAX(w, h),
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
-    POSpinMap spin = { NULL };
     POMask fresh[2] = { { 0 } };
-    int has_direction;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
     int ret;
@@ -392,22 +442,36 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
             return AVERROR(ENOMEM);
     }
     if (s->timing == PO_TIMING_AREA && !s->area_scratch) {
-        s->area_scratch = av_malloc_array(PO_NB_CODES,
+        s->area_scratch = av_malloc_array((size_t)nb_jobs * PO_NB_CODES,
                                           sizeof(*s->area_scratch));
         if (!s->area_scratch)
             return AVERROR(ENOMEM);
+        s->area_jobs = nb_jobs;
     }
-    ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, s->spin != 0);
-    has_direction = curve_has_direction(s->curve_tab);
-    if (!has_direction)
-        av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in every "
-               "direction: nothing switches before the transition ends, which "
-               "is a cut\n");
+    /* the sampled curve is kept for the commands that move it */
+    if (new_curve || !s->curve_tab_valid || (s->spin && !s->curve_tab_theta)) {
+        ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, s->spin != 0);
+        /* until the masks are built from it, it is not the curve in use */
+        s->curve_tab_valid = 0;
+        s->curve_tab_theta = s->spin != 0;
+        s->has_direction = curve_has_direction(s->curve_tab);
+        if (!s->has_direction)
+            av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in "
+                   "every direction: nothing switches before the transition "
+                   "ends, which is a cut\n");
+    }
     if (s->spin) {
-        ret = ff_polaroverture_spin_init(&spin, s->curve_tab, s->spin);
+        /* the farthest sample, chroma included, is within a pixel of the
+         * frame */
+        double far = 0;
+        for (int c = 0; c < 4; c++)
+            far = FFMAX(far, hypot((c & 1 ? w : -1) - pp.x0,
+                                   (c & 2 ? h : -1) - pp.y0));
+        ret = ff_polaroverture_spin_init(&s->spin_map, s->curve_tab, s->spin,
+                                         far / pp.radius);
         if (ret < 0)
-            goto end;
-        pp.spin = &spin;
+            return ret;
+        pp.spin = &s->spin_map;
     }
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
@@ -420,7 +484,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
             av_log(ctx, AV_LOG_ERROR,
                    "Cannot allocate the %dx%d mask: out of memory\n", mw, mh);
             free_masks(fresh);
-            goto end;
+            return ret;
         }
     }
 
@@ -437,20 +501,18 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, POMask *masks)
         ff_filter_execute(ctx, mask_slice, &job, NULL,
                           FFMIN(masks[i].tiles_y, nb_jobs));
     }
-    if (has_direction && s->transition == TRANSITION_POLAR &&
+    s->curve_tab_valid = 1;
+    if (s->has_direction && s->transition == TRANSITION_POLAR &&
         !switches_early(masks))
         av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition "
                "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
                "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
     if (s->timing == PO_TIMING_AREA)
-        ff_polaroverture_area_remap(masks, s->nb_masks, s->area_scratch);
+        area_remap(ctx);
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
-    ret = 0;
-end:
-    ff_polaroverture_spin_free(&spin);
-    return ret;
+    return 0;
 }
 
 /* MPEG-4 Part 2 takes time base denominators up to 65535, the strictest
@@ -555,7 +617,7 @@ static int config_output(AVFilterLink *outlink)
     ff_polaroverture_mask_dsp_init(&s->mask_dsp);
 
     free_masks(s->masks);
-    if ((ret = build_masks(ctx, s->curve, s->masks)) < 0)
+    if ((ret = build_masks(ctx, s->curve, 1)) < 0)
         return ret;
     for (int i = 0; i < s->nb_masks; i++) {
         av_freep(&s->tile_weight[i]);
@@ -1356,25 +1418,30 @@ static int changes_geometry(const char *option)
  * Parse the curve and, once configured, build its masks; the context
  * changes only on success.
  */
-static int apply_geometry(AVFilterContext *ctx)
+/* new_curve: the curve option changed */
+static int apply_geometry(AVFilterContext *ctx, int new_curve)
 {
     PolarOvertureContext *s = ctx->priv;
     AVExpr *curve = NULL;
     int ret;
 
-    ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx);
-    if (ret < 0)
-        return ret;
+    if (new_curve) {
+        ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx);
+        if (ret < 0)
+            return ret;
+    }
     /* before configuration, config_output builds the masks */
     if (ctx->outputs[0]->w) {
-        ret = build_masks(ctx, curve, s->masks);
+        ret = build_masks(ctx, new_curve ? curve : s->curve, new_curve);
         if (ret < 0) {
             av_expr_free(curve);
             return ret;
         }
     }
-    FFSWAP(AVExpr *, s->curve, curve);
-    av_expr_free(curve);
+    if (new_curve) {
+        FFSWAP(AVExpr *, s->curve, curve);
+        av_expr_free(curve);
+    }
     return 0;
 }
 
@@ -1412,7 +1479,7 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
     if (ret >= 0)
         ret = check_reach(ctx, s->reach);
     if (ret >= 0 && changes_geometry(cmd))
-        ret = apply_geometry(ctx);
+        ret = apply_geometry(ctx, !strcmp(cmd, "curve"));
     if (ret < 0) {
         av_log(ctx, AV_LOG_ERROR,
                "Command '%s %s' refused (%s); the previous value is kept\n",

@@ -39,7 +39,6 @@ ps_1:     times 8 dd 1.0
 ps_2:     times 8 dd 2.0
 ps_8:     times 8 dd 8.0
 ps_inf:   times 8 dd 0x7f800000
-ps_quarter_steps: times 8 dd 16384.0   ; PO_CURVE_STEPS / 4
 ps_code_one:      times 8 dd 32760.0   ; PO_CODE_ONE
 ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
 
@@ -327,32 +326,38 @@ BLEND_UNIFORM 16
 BLEND_RAMP 8
 BLEND_RAMP 16
 
-; Switching codes of samples [start, end) of one row segment (POCodeRow at
-; rowq): ff_polaroverture_row_threshold() and the code of its T, with the
-; same single precision operations in the same order, eight samples at a
-; time. A last vector of fewer samples is computed whole (its table indices
-; stay within the table: the diamond fraction is in [0, 1] for any dx) and
-; stored sample by sample.
-; %1: linear or spread
-%macro THRESHOLD_CODES 1
-cglobal polaroverture_codes_%1, 5, 7, 16, codes, dir, row, start, end, x, t0
-    vbroadcastss m13, [rowq]            ; dx0
-    vbroadcastss m14, [rowq + 4]        ; step
-    vbroadcastss m12, [rowq + 8]        ; dy^2
-    vbroadcastss m11, [rowq + 12]       ; |dy|
-    vbroadcastss m10, [rowq + 16]       ; num_x
-    vbroadcastss  m9, [rowq + 20]       ; num_y
-    mulps         m9, m11               ; |dy| num_y, the same for the row
-    vbroadcastss  m8, [rowq + 24]       ; R
-    vpbroadcastd  m7, [rowq + 28]       ; base
-    movd         xm15, startd
+; The threshold kernels: the switching codes of samples [start, end) of one
+; row segment (POCodeRow at rowq), eight samples at a time, with the same
+; single precision operations in the same order as the C references in
+; polaroverture_mask.h. A last vector of fewer samples is computed whole (its
+; table indices stay within the table: the diamond angle is within the
+; quadrant for any dx, and r is clipped to the map) and stored sample by
+; sample.
+
+; row constants: m7 = base, m8 = R (curve) or rho_scale (spin), m9 = |dy|
+; num_y quarter, m10 = num_x quarter, m11 = |dy|, m12 = dy^2, m13 = dx0,
+; m14 = step, m15 = x of the vector's samples
+%macro ROW_CONSTANTS 1 ; offset of m8's field
+    vbroadcastss m13, [rowq]
+    vbroadcastss m14, [rowq + 4]
+    vbroadcastss m12, [rowq + 8]
+    vbroadcastss m11, [rowq + 12]
+    vbroadcastss  m1, [rowq + 32]       ; quarter, a power of two: the
+    vbroadcastss m10, [rowq + 16]       ; products are exact
+    mulps        m10, m1
+    vbroadcastss  m9, [rowq + 20]
+    mulps         m9, m11
+    mulps         m9, m1
+    vbroadcastss  m8, [rowq + %1]
+    vpbroadcastd  m7, [rowq + 28]
+    movd        xm15, startd
     vpbroadcastd m15, xm15
     paddd        m15, [pd_0to7]
-    cvtdq2ps     m15, m15               ; x, exact below 2^24
-    mov           xq, startq
-    cmp           xq, endq
-    jge .end
-.loop:
+    cvtdq2ps     m15, m15               ; exact below 2^24
+%endmacro
+
+; ff_polaroverture_row_polar(): m0 = r, m3 = u; m1, m2 clobbered
+%macro ROW_POLAR 0
     mulps         m0, m15, m14
     addps         m0, m13               ; dx
     andps         m1, m0, [pd_abs]      ; |dx|
@@ -361,33 +366,90 @@ cglobal polaroverture_codes_%1, 5, 7, 16, codes, dir, row, start, end, x, t0
     sqrtps        m0, m0                ; r
     addps         m2, m1, m11           ; s = |dx| + |dy|
     mulps         m3, m1, m10
-    addps         m3, m9                ; num
+    addps         m3, m9
     divps         m3, m2
     ; 0 / 0 at the center is NaN, which maxps replaces by its second operand
-    maxps         m3, [ps_0]            ; q
-    mulps         m3, [ps_quarter_steps]
+    maxps         m3, [ps_0]            ; u
+%endmacro
+
+; ff_polaroverture_lerp(m%1, m%2, m%3) into m%1; m%2, m%4, m%5 clobbered
+%macro LERP 5
+    subps        m%4, m%2, m%1
+    mulps        m%4, m%3
+    addps        m%4, m%1               ; v0 + (v1 - v0) frac
+    vcmpps       m%5, m%3, [ps_0_5], 1  ; frac < 0.5
+    vblendvps    m%5, m%2, m%1, m%5     ; the nearest
+    subps        m%1, m%1
+    subps        m%2, m%2
+    vcmpps       m%1, m%1, m%2, 7       ; both finite: v - v is not NaN
+    vblendvps    m%1, m%5, m%4, m%1
+%endmacro
+
+; m%5 = the table entries at the indices in m%4, m%1 = the entries after
+; them: a pair of floats per sample, gathered as one double, four samples at
+; a time (half the loads of gathering them one by one); m%2, m%3 clobbered,
+; m%4 too if it is m%5
+%macro GATHER_PAIR 5
+    vpermq       m%5, m%4, q3120        ; samples 0, 1, 4, 5 | 2, 3, 6, 7
+    pcmpeqd      m%3, m%3
+    vgatherdpd   m%2, [tableq + xm%5*4], m%3
+    vextracti128 xm%5, m%5, 1
+    pcmpeqd      m%3, m%3
+    vgatherdpd   m%1, [tableq + xm%5*4], m%3
+    ; within each 128-bit lane: the first floats, then the second ones, of
+    ; samples 0-3 and 4-7
+    shufps       m%5, m%2, m%1, q2020
+    shufps       m%1, m%2, m%1, q3131
+%endmacro
+
+; %1: curve or spin, %2: linear or spread
+%macro THRESHOLD_CODES 2
+%ifidn %1, curve
+cglobal polaroverture_codes_%2, 5, 7, 16, codes, table, row, start, end, x, t0
+    ROW_CONSTANTS 24                    ; R
+%else
+cglobal polaroverture_codes_spin_%2, 5, 7, 16, 2 * mmsize, codes, table, row, \
+                                                           start, end, x, t0
+    ROW_CONSTANTS 36                    ; rho_scale
+    vpbroadcastd  m1, [rowq + 44]
+    movu      [rsp], m1                 ; the map's row length
+    vbroadcastss  m1, [rowq + 40]
+    movu [rsp + mmsize], m1             ; the last column
+%endif
+    mov           xq, startq
+    cmp           xq, endq
+    jge .end
+.loop:
+    ROW_POLAR
     cvttps2dq     m4, m3
     cvtdq2ps      m5, m4
-    subps         m3, m5                ; frac
-    paddd         m4, m7                ; table index
-    pcmpeqd       m6, m6
-    vgatherdps    m5, [dirq + m4*4], m6       ; v0
-    pcmpeqd       m6, m6
-    vgatherdps    m1, [dirq + m4*4 + 4], m6   ; v1
-    subps         m6, m1, m5
-    mulps         m6, m3
-    addps         m6, m5                ; v0 + (v1 - v0) frac
-    ; next to an infinite or NaN entry, the nearest entry instead
-    subps         m2, m5, m5
-    subps         m4, m1, m1
-    vcmpps        m2, m2, m4, 7         ; both finite (ordered)
-    vcmpps        m4, m3, [ps_0_5], 1   ; frac < 0.5
-    vblendvps     m1, m1, m5, m4        ; frac < 0.5 ? v0 : v1
-    vblendvps     m6, m1, m6, m2        ; |f|
-    mulps         m1, m6, m8
+    subps         m3, m5                ; frac of the direction
+    paddd         m4, m7
+%ifidn %1, curve
+    GATHER_PAIR    2, 1, 6, 4, 5
+    LERP           5, 2, 3, 1, 4        ; |f|
+    mulps         m1, m5, m8
     divps         m0, m1                ; T = r / (R |f|)
-    vcmpps        m2, m6, [ps_0], 0x1e  ; |f| > 0, false for NaN
-%ifidn %1, linear
+    vcmpps        m2, m5, [ps_0], 0x1e  ; |f| > 0, false for NaN
+%else
+    pmulld        m4, [rsp]
+    mulps         m0, m8
+    minps         m0, [rsp + mmsize]    ; r in map columns
+    cvttps2dq     m5, m0
+    cvtdq2ps      m6, m5
+    subps         m0, m6                ; frac of r
+    paddd         m4, m5
+    GATHER_PAIR    2, 1, 6, 4, 5
+    LERP           5, 2, 0, 1, 6        ; this direction's reveal time
+    paddd         m4, [rsp]
+    GATHER_PAIR    2, 1, 6, 4, 4
+    LERP           4, 2, 0, 1, 6        ; the next direction's
+    LERP           5, 4, 3, 1, 2
+    mova          m0, m5                ; T, the reveal time
+    pcmpeqd       m2, m2
+%endif
+    ; the code of T, PO_CODE_NEVER where m2 or the range test is false
+%ifidn %2, linear
     vcmpps        m3, m0, [ps_2], 2     ; T <= 2, false for NaN
     mulps         m0, [ps_code_one]
 %else
@@ -424,8 +486,10 @@ cglobal polaroverture_codes_%1, 5, 7, 16, codes, dir, row, start, end, x, t0
 %endmacro
 
 INIT_YMM avx2
-THRESHOLD_CODES linear
-THRESHOLD_CODES spread
+THRESHOLD_CODES curve, linear
+THRESHOLD_CODES curve, spread
+THRESHOLD_CODES spin, linear
+THRESHOLD_CODES spin, spread
 
 ; lo[t], hi[t] = the smallest and largest code of rows x 64 codes at
 ; codes + 64 t, rows stride codes apart, for t < tiles (rows >= 1)

@@ -82,12 +82,16 @@ av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
 #endif
 }
 
-void ff_polaroverture_codes_linear_avx2(uint16_t *codes, const float *dir,
-                                        const POCodeRow *row, ptrdiff_t start,
-                                        ptrdiff_t end);
-void ff_polaroverture_codes_spread_avx2(uint16_t *codes, const float *dir,
-                                        const POCodeRow *row, ptrdiff_t start,
-                                        ptrdiff_t end);
+#define THRESHOLD_CODES(name)                                               \
+void ff_polaroverture_codes_##name##_avx2(uint16_t *codes, const float *table,\
+                                          const POCodeRow *row,              \
+                                          ptrdiff_t start, ptrdiff_t end);
+
+THRESHOLD_CODES(linear)
+THRESHOLD_CODES(spread)
+THRESHOLD_CODES(spin_linear)
+THRESHOLD_CODES(spin_spread)
+
 void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,
                                       ptrdiff_t rows, ptrdiff_t tiles);
@@ -98,9 +102,11 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
     int cpu_flags = av_get_cpu_flags();
 
     if (EXTERNAL_AVX2_FAST(cpu_flags)) {
-        dsp->codes_linear = ff_polaroverture_codes_linear_avx2;
-        dsp->codes_spread = ff_polaroverture_codes_spread_avx2;
-        dsp->tile_range   = ff_polaroverture_tile_range_avx2;
+        dsp->codes_linear      = ff_polaroverture_codes_linear_avx2;
+        dsp->codes_spread      = ff_polaroverture_codes_spread_avx2;
+        dsp->codes_spin_linear = ff_polaroverture_codes_spin_linear_avx2;
+        dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx2;
+        dsp->tile_range        = ff_polaroverture_tile_range_avx2;
     }
 #endif
 }

@@ -151,40 +151,69 @@ static void randomize_curve(float *dir)
     }
 }
 
+/* a spin map of SPIN_QUARTER directions a quadrant and SPIN_RHOS columns:
+ * reveal times, some never */
+#define SPIN_QUARTER 64
+#define SPIN_RHOS    64
+#define SPIN_STRIDE  (SPIN_RHOS + 2)
+#define SPIN_SIZE    ((4 * SPIN_QUARTER + 2) * SPIN_STRIDE)
+
+static void randomize_reveal(float *reveal)
+{
+    for (int i = 0; i < SPIN_SIZE; i++)
+        reveal[i] = rnd() % 16 ? (rnd() & 0xFFFFFF) / (float)(1 << 24)
+                               : INFINITY;
+}
+
 /* a row segment as the mask builder makes them, and odd ones: the center
  * on a sample, rows through it, every quadrant and subsampling */
-static void randomize_code_row(POCodeRow *row, int i)
+static void randomize_code_row(POCodeRow *row, int i, int spin)
 {
     float dy = i & 3 ? (int)(rnd() % 4001) / 2.0f - 1000 : 0;
+    int quarter = spin ? SPIN_QUARTER : PO_CURVE_STEPS / 4;
 
-    row->step   = 1 << (rnd() % 3);
-    row->dx0    = i & 3 ? -((int)(rnd() % 4400) / 4.0f - 100)
-                        : -(float)(rnd() % MAX_WIDTH);
-    row->dy2    = dy * dy;
-    row->ady    = fabsf(dy);
-    row->num_x  = rnd() & 1;
-    row->num_y  = 1 - row->num_x;
-    row->radius = 1 + (rnd() % 400000) / 100.0f;
-    row->base   = (rnd() % 4) * (PO_CURVE_STEPS / 4);
+    row->step    = 1 << (rnd() % 3);
+    row->dx0     = i & 3 ? -((int)(rnd() % 4400) / 4.0f - 100)
+                         : -(float)(rnd() % MAX_WIDTH);
+    row->dy2     = dy * dy;
+    row->ady     = fabsf(dy);
+    row->num_x   = rnd() & 1;
+    row->num_y   = 1 - row->num_x;
+    row->radius  = 1 + (rnd() % 400000) / 100.0f;
+    row->quarter = quarter;
+    row->base    = (rnd() % 4) * quarter;
+    /* the map reaching from a quarter of the row to beyond it */
+    row->rho_scale  = SPIN_RHOS / (float)(256 + rnd() % 4096);
+    row->rho_last   = SPIN_RHOS;
+    row->rho_stride = SPIN_STRIDE;
 }
 
 static void check_thresholds(void)
 {
-    static float dir[PO_CURVE_STEPS + 2];
+    static float dir[PO_CURVE_STEPS + 2], reveal[SPIN_SIZE];
     LOCAL_ALIGNED_32(uint16_t, codes_ref, [SAMPLES]);
     LOCAL_ALIGNED_32(uint16_t, codes_new, [SAMPLES]);
     POMaskDSPContext dsp;
     POCodeRow row;
+    static const char *const names[] = {
+        "linear", "spread", "spin_linear", "spin_spread"
+    };
 
     ff_polaroverture_mask_dsp_init(&dsp);
     randomize_curve(dir);
+    randomize_reveal(reveal);
 
-    for (int spread = 0; spread < 2; spread++) {
-        if (!check_func(spread ? dsp.codes_spread : dsp.codes_linear,
-                        "polaroverture_codes_%s",
-                        spread ? "spread" : "linear"))
+    for (int k = 0; k < 4; k++) {
+        void (*const kernels[])(uint16_t *, const float *, const POCodeRow *,
+                                ptrdiff_t, ptrdiff_t) = {
+            dsp.codes_linear, dsp.codes_spread,
+            dsp.codes_spin_linear, dsp.codes_spin_spread,
+        };
+        const float *table = k < 2 ? dir : reveal;
+
+        if (!check_func(kernels[k], "polaroverture_codes_%s", names[k]))
             continue;
-        declare_func(void, uint16_t *codes, const float *dir,
+        declare_func(void, uint16_t *codes, const float *table,
                      const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
         for (int i = 0; i < 32; i++) {
             /* whole rows, and segments starting and ending anywhere */
@@ -192,15 +221,15 @@ static void check_thresholds(void)
             int end   = i < 4 ? MAX_WIDTH
                                 : start + 1 + rnd() % (MAX_WIDTH - start);
 
-            randomize_code_row(&row, i);
+            randomize_code_row(&row, i, k >= 2);
             memset(codes_ref, 0x5A, SAMPLES * sizeof(*codes_ref));
             memset(codes_new, 0x5A, SAMPLES * sizeof(*codes_new));
-            call_ref(codes_ref, dir, &row, start, end);
-            call_new(codes_new, dir, &row, start, end);
+            call_ref(codes_ref, table, &row, start, end);
+            call_new(codes_new, table, &row, start, end);
             if (memcmp(codes_ref, codes_new, SAMPLES * sizeof(*codes_ref)))
                 fail();
         }
-        bench_new(codes_new, dir, &row, 0, MAX_WIDTH);
+        bench_new(codes_new, table, &row, 0, MAX_WIDTH);
     }
 
     if (check_func(dsp.tile_range, "polaroverture_tile_range")) {

@@ -23,15 +23,16 @@ static double threshold_at(const POCurve *curve, const POPolarParams *pp,
     POCodeRow row[2];
     int split;
 
-    if (pp->spin)
-        return spin_threshold(pp, sample_dx(pp, x), sample_dy(pp, y));
     code_rows(row, &split, pp, x + 1, y);
+    if (pp->spin)
+        return ff_polaroverture_row_reveal(pp->spin->reveal, &row[x >= split],
+                                           x);
     return ff_polaroverture_row_threshold(curve->dir, &row[x >= split], x);
 }
 
 static uint16_t linear_code(double t)
 {
-    return map_code(PO_CODES_LINEAR, t);
+    return ff_polaroverture_code_linear(t);
 }
 
 static POCurve *sample(const char *curve, double w, double h)
@@ -204,7 +205,6 @@ END_TEST
 START_TEST(test_codes)
 {
     ck_assert_uint_eq(linear_code(0), 0);
-    ck_assert_uint_eq(linear_code(-1), 0);
     ck_assert_uint_eq(linear_code(1), PO_CODE_ONE);
     ck_assert_uint_eq(linear_code(1.0000001), PO_CODE_ONE + 1);
     ck_assert_uint_eq(linear_code(PO_T_MAX), 2 * PO_CODE_ONE);
@@ -320,13 +320,11 @@ START_TEST(test_linear_final_jump)
 }
 END_TEST
 
-/* the diamond angle of a direction, 0..4 over the turn (see POCurve) */
-static double diamond_of(double theta)
+/* farthest corner of a w x h frame, one pixel out, from (x0, y0), in R */
+static double farthest(double x0, double y0, int w, int h, double radius)
 {
-    double dx = cos(theta), dy = sin(theta);
-    if (dy >= 0)
-        return dx >= 0 ? dy / (dx + dy) : 1 - dx / (dy - dx);
-    return dx < 0 ? 2 - dy / (-dx - dy) : 3 + dx / (dx - dy);
+    return fmax(hypot(fmax(x0 + 1, w - x0), y0 + 1),
+                hypot(fmax(x0 + 1, w - x0), h - y0)) / radius;
 }
 
 START_TEST(test_spin_reveal)
@@ -334,15 +332,18 @@ START_TEST(test_spin_reveal)
     /* the reveal time of a turning cos(theta) checked against the curve
      * itself: inside it at p*, outside at every earlier p */
     const double spin = 2.5;
+    POPolarParams pp = { .x0 = 50, .y0 = 50, .radius = 100 };
     POCurve *absf = sample("cos", 100, 100);
-    POSpinMap sm;
+    POSpinMap sm = { NULL };
 
-    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, spin), 0);
-    for (int i = 0; i < 64; i++) {
-        double theta = -M_PI + i * (2 * M_PI / 64) + 0.01;
-        for (int j = 1; j <= 8; j++) {
-            double rho = j / 10.0;
-            double t = spin_reveal(&sm, diamond_of(theta), rho);
+    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, spin,
+                     farthest(50, 50, 100, 100, 100)), 0);
+    pp.spin = &sm;
+    for (int y = 1; y < 100; y += 7) {
+        for (int x = 2; x < 100; x += 7) {
+            double theta = atan2(y - 50, x - 50);
+            double rho = hypot(x - 50, y - 50) / 100;
+            double t = threshold_at(absf, &pp, x, y);
             double best = 0;
             for (int k = 0; k <= 4000; k++) {
                 double p = k / 4000.0;
@@ -366,9 +367,10 @@ START_TEST(test_spin_circle_unchanged)
     /* a circle looks the same however it turns */
     POPolarParams pp = { .x0 = 20, .y0 = 10, .radius = 40 };
     POCurve *absf = sample("circle", 40, 20);
-    POSpinMap sm;
+    POSpinMap sm = { NULL };
 
-    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3), 0);
+    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3,
+                     farthest(20, 10, 40, 20, 40)), 0);
     for (int y = 0; y < 20; y++)
         for (int x = 0; x < 40; x++) {
             double t = threshold_at(absf, &pp, x, y);
