@@ -160,66 +160,82 @@ static inline double table_lookup(const float *table, double u)
     return v0 + (v1 - v0) * frac;
 }
 
-/* |f(theta)| interpolated from the sampled curve */
-static double curve_lookup(const POCurve *curve, double theta)
+int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
 {
-    return table_lookup(curve->theta,
-                        (theta + M_PI) * (PO_CURVE_STEPS / (2 * M_PI)));
+    sm->rho_max = rho_max;
+    if (!sm->reveal)
+        sm->reveal = av_malloc_array((size_t)(PO_SPIN_THETAS + 2) *
+                                     PO_SPIN_STRIDE, sizeof(*sm->reveal));
+    return sm->reveal ? 0 : AVERROR(ENOMEM);
 }
 
-/* angle in [-pi, pi) */
-static double wrap_angle(double a)
+/* the reveal times of direction i at the columns of a map reaching rho_max,
+ * into out[j] for j <= PO_SPIN_RHOS + 1 */
+static void spin_direction(float *out, const POCurve *curve, double spin,
+                           double rho_max, int i)
 {
-    a = fmod(a + M_PI, 2 * M_PI);
-    return (a < 0 ? a + 2 * M_PI : a) - M_PI;
+    /* theta table positions: one turn is PO_CURVE_STEPS */
+    const double per_radian = PO_CURVE_STEPS / (2 * M_PI);
+    const double turn = spin * per_radian / PO_SPIN_STEPS;
+    const double rho_step = rho_max / PO_SPIN_RHOS;
+    double u0 = (diamond_theta(4.0 * i / PO_SPIN_THETAS) + M_PI) * per_radian;
+    double best = 0;
+    float reach[PO_SPIN_STEPS + 1];
+    int j = 1;
+
+    /* how far the turning curve has reached in this direction by step n */
+    reach[0] = 0;
+    for (int n = 1; n <= PO_SPIN_STEPS; n++) {
+        double p = (double)n / PO_SPIN_STEPS, u = u0 - n * turn, f;
+        /* one turn back into the table, without the libm floor */
+        int turns = (int)(u * (1.0 / PO_CURVE_STEPS));
+        turns -= u < turns * (double)PO_CURVE_STEPS;
+        f = table_lookup(curve->theta, u - turns * (double)PO_CURVE_STEPS);
+        if (p * f > best)   /* false for NaN */
+            best = p * f;
+        reach[n] = best;
+    }
+    /* inverted: each step gives the reveal times of the columns whose rho
+     * it reaches first, interpolated along the step */
+    out[0] = 0;
+    for (int n = 1; n <= PO_SPIN_STEPS && j <= PO_SPIN_RHOS; n++) {
+        double inv_rise;
+        if (!(reach[n] >= j * rho_step))
+            continue;
+        inv_rise = 1.0 / (reach[n] - reach[n - 1]);
+        for (; j <= PO_SPIN_RHOS && j * rho_step <= reach[n]; j++)
+            out[j] = (n - 1 + (j * rho_step - reach[n - 1]) * inv_rise) /
+                     PO_SPIN_STEPS;
+    }
+    for (; j <= PO_SPIN_RHOS; j++)
+        out[j] = INFINITY;
+    out[PO_SPIN_RHOS + 1] = out[PO_SPIN_RHOS];
+}
+
+void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
+                                double spin, int i0, int i1)
+{
+    for (int i = i0; i < i1; i++)
+        spin_direction(sm->reveal + (size_t)i * PO_SPIN_STRIDE, curve, spin,
+                       sm->rho_max, i);
+}
+
+void ff_polaroverture_spin_wrap(POSpinMap *sm)
+{
+    /* diamond angle 4 is 0 again */
+    memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * PO_SPIN_STRIDE, sm->reveal,
+           2 * PO_SPIN_STRIDE * sizeof(*sm->reveal));
 }
 
 av_cold int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
                                       double spin, double rho_max)
 {
-    const int stride = PO_SPIN_RHOS + 2;
-    float reach[PO_SPIN_STEPS + 1];
+    int ret = ff_polaroverture_spin_alloc(sm, rho_max);
 
-    sm->rho_max = rho_max;
-    if (!sm->reveal) {
-        sm->reveal = av_malloc_array((size_t)(PO_SPIN_THETAS + 2) * stride,
-                                     sizeof(*sm->reveal));
-        if (!sm->reveal)
-            return AVERROR(ENOMEM);
-    }
-
-    for (int i = 0; i < PO_SPIN_THETAS; i++) {
-        float *out = sm->reveal + (size_t)i * stride;
-        double theta = diamond_theta(4.0 * i / PO_SPIN_THETAS);
-        double best = 0;
-        int k = 1;
-
-        /* how far the turning curve has reached in this direction by
-         * step n */
-        reach[0] = 0;
-        for (int n = 1; n <= PO_SPIN_STEPS; n++) {
-            double p = (double)n / PO_SPIN_STEPS;
-            double f = curve_lookup(curve, wrap_angle(theta - spin * p));
-            if (p * f > best)   /* false for NaN */
-                best = p * f;
-            reach[n] = best;
-        }
-        /* inverted: the first step reaching rho, interpolated, for rising
-         * rho */
-        out[0] = 0;
-        for (int j = 1; j <= PO_SPIN_RHOS; j++) {
-            double rho = rho_max * j / PO_SPIN_RHOS;
-            while (k <= PO_SPIN_STEPS && !(reach[k] >= rho))
-                k++;
-            out[j] = k > PO_SPIN_STEPS ? INFINITY :
-                     (k - 1 + (rho - reach[k - 1]) /
-                              (reach[k] - reach[k - 1])) / PO_SPIN_STEPS;
-        }
-        out[PO_SPIN_RHOS + 1] = out[PO_SPIN_RHOS];
-    }
-    /* diamond angle 4 is 0 again */
-    memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * stride, sm->reveal,
-           2 * stride * sizeof(*sm->reveal));
+    if (ret < 0)
+        return ret;
+    ff_polaroverture_spin_rows(sm, curve, spin, 0, PO_SPIN_THETAS);
+    ff_polaroverture_spin_wrap(sm);
     return 0;
 }
 
@@ -263,7 +279,7 @@ static void code_rows(POCodeRow row[2], int *split, const POPolarParams *pp,
     if (pp->spin) {
         common.rho_scale  = PO_SPIN_RHOS / (pp->radius * pp->spin->rho_max);
         common.rho_last   = PO_SPIN_RHOS;
-        common.rho_stride = PO_SPIN_RHOS + 2;
+        common.rho_stride = PO_SPIN_STRIDE;
     }
     row[0] = row[1] = common;
     /* diamond angles: 0..1 right and down (y grows downwards), 1..2 left

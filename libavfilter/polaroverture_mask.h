@@ -105,12 +105,15 @@ typedef struct POCurve {
 #define PO_SPIN_RHOS    512
 #endif
 
+/** a row of the spin map: every r / R, the last one again */
+#define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 2)
+
 typedef struct POSpinMap {
     /** PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
-     * first two), of PO_SPIN_RHOS + 2 reveal times, +inf for never, at r / R
+     * first two), of PO_SPIN_STRIDE reveal times, +inf for never, at r / R
      * = rho_max j / PO_SPIN_RHOS (the last repeats the one before) */
     float *reveal;
-    double rho_max;     ///< r / R of the last column
+    double rho_max;     ///< r / R of column PO_SPIN_RHOS
 } POSpinMap;
 
 /** Where a plane's samples sit and how the polar coordinates are taken. */
@@ -164,7 +167,7 @@ typedef struct POCodeRow {
     /* a turning curve's map (POSpinMap) only */
     float rho_scale;    ///< map columns per luma pixel of r
     float rho_last;     ///< PO_SPIN_RHOS, the column of rho_max
-    int rho_stride;     ///< PO_SPIN_RHOS + 2, the map's row length
+    int rho_stride;     ///< PO_SPIN_STRIDE, the map's row length
 } POCodeRow;
 
 /**
@@ -342,6 +345,14 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
  */
 int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
                                double spin, double rho_max);
+
+/** The steps of ff_polaroverture_spin_init(), for slices: allocate the
+ * map unless it is and set its reach, fill directions [i0, i1) of
+ * PO_SPIN_THETAS, then the rows after the turn. */
+int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);
+void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
+                                double spin, int i0, int i1);
+void ff_polaroverture_spin_wrap(POSpinMap *sm);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);
 

@@ -349,6 +349,23 @@ typedef struct MaskJob {
     enum POCodeMap codes;
 } MaskJob;
 
+typedef struct SpinJob {
+    const POCurve *curve;
+    double spin;
+} SpinJob;
+
+static int spin_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
+{
+    PolarOvertureContext *s = ctx->priv;
+    const SpinJob *job = arg;
+
+    ff_polaroverture_spin_rows(&s->spin_map, job->curve, job->spin,
+                               ff_slice_pos(PO_SPIN_THETAS, jobnr, nb_jobs),
+                               ff_slice_pos(PO_SPIN_THETAS, jobnr + 1,
+                                            nb_jobs));
+    return 0;
+}
+
 static int area_count_slice(AVFilterContext *ctx, void *arg, int jobnr,
                             int nb_jobs)
 {
@@ -464,13 +481,16 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         /* the farthest sample, chroma included, is within a pixel of the
          * frame */
         double far = 0;
+        SpinJob job = { s->curve_tab, s->spin };
+
         for (int c = 0; c < 4; c++)
             far = FFMAX(far, hypot((c & 1 ? w : -1) - pp.x0,
                                    (c & 2 ? h : -1) - pp.y0));
-        ret = ff_polaroverture_spin_init(&s->spin_map, s->curve_tab, s->spin,
-                                         far / pp.radius);
+        ret = ff_polaroverture_spin_alloc(&s->spin_map, far / pp.radius);
         if (ret < 0)
             return ret;
+        ff_filter_execute(ctx, spin_slice, &job, NULL, nb_jobs);
+        ff_polaroverture_spin_wrap(&s->spin_map);
         pp.spin = &s->spin_map;
     }
     for (int i = 0; i < s->nb_masks; i++) {
