@@ -35,27 +35,53 @@
  * A soft edge as integer arithmetic on the codes, the same in C and SIMD:
  * B's weight is smoothstep((k - code) / d), that is
  * smoothstep((q (1 + s) - T) / s) with k = q (1 + s) and d = s in code
- * units; invert gives 1 - that.
- * x86/vf_polaroverture.asm reads the fields at offsets 0, 4, 8 and 12.
+ * units; invert gives 1 - that. Every step fits 16-bit lanes.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 28.
  */
 typedef struct PORamp {
     int k;              ///< code at which the weight reaches 0
     unsigned d;         ///< ramp width in codes, 1 .. 65535
-    unsigned m;         ///< (2^32 - 1) / d: ramp position in Q15 (u * m) >> 17
+    /**
+     * ramp position in Q15: ((u << shift) m) >> 16, with d << shift in
+     * [2^15, 2^16) so that m, about 2^31 / (d << shift), has 16 bits
+     */
+    unsigned m;
+    unsigned scale;     ///< 1 << shift
+    int shift;
     int invert;
+    /** k - d clipped to 16 bits, above and below 0, for saturating SIMD */
+    unsigned start_above, start_below;
 } PORamp;
+
+static inline void ff_polaroverture_ramp_init(PORamp *r, int k, unsigned d,
+                                              int invert)
+{
+    unsigned span;
+
+    r->k      = k;
+    r->d      = d;
+    r->shift  = 0;
+    while ((d << r->shift) < 32768)
+        r->shift++;
+    r->scale  = 1u << r->shift;
+    span      = d << r->shift;
+    r->m      = ((32767u << 16) + span / 2) / span;
+    r->invert = invert;
+    r->start_above = av_clip(k - (int)d, 0, 65535);
+    r->start_below = av_clip((int)d - k, 0, 65535);
+}
 
 static inline unsigned ff_polaroverture_ramp_weight(const PORamp *r,
                                                     unsigned code)
 {
-    int u = r->k - (int)code;
-    unsigned x, x2, w;
+    unsigned u = av_clip(r->k - (int)code, 0, r->d);
+    unsigned x, x2, x3, w;
 
-    u = av_clip(u, 0, r->d);
     /* x in Q15, 0..32767; w = 3x^2 - 2x^3, 0..32768 */
-    x  = ((uint32_t)u * r->m) >> 17;
+    x  = (u * r->scale * r->m) >> 16;
     x2 = (x * x + (1 << 14)) >> 15;
-    w  = (x2 * (3 * PO_WEIGHT_ONE - 2 * x) + (1 << 14)) >> 15;
+    x3 = (x2 * x + (1 << 14)) >> 15;
+    w  = 3 * x2 - 2 * x3;
     return r->invert ? PO_WEIGHT_ONE - w : w;
 }
 

@@ -456,9 +456,9 @@ static void mask_row(POMask *m, const POCurve *curve, const POPolarParams *pp,
         kernel = pp->spin ? dsp->codes_spin_linear : dsp->codes_linear;
     code_rows(row, &split, pp, m->width, y);
     if (split > 0)
-        kernel(codes, table, &row[0], 0, split);
+        kernel(codes, table, row, 0, split);
     if (split < m->width)
-        kernel(codes, table, &row[1], split, m->width);
+        kernel(codes, table, row + 1, split, m->width);
 }
 
 /* code ranges of tile row ty, from its codes */

@@ -59,8 +59,10 @@
 typedef struct POCurve {
     /** at theta = -pi + 2 pi i / STEPS, for a turning curve only */
     float theta[PO_CURVE_STEPS + 1];
-    /** at diamond angle 4 i / STEPS; the last entry repeats the one before,
-     * so that a lookup at diamond angle 4 reads no further */
+    /**
+     * at diamond angle 4 i / STEPS; the last entry repeats the one before,
+     * so that a lookup at diamond angle 4 reads no further
+     */
     float dir[PO_CURVE_STEPS + 2];
 } POCurve;
 
@@ -109,9 +111,11 @@ typedef struct POCurve {
 #define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 2)
 
 typedef struct POSpinMap {
-    /** PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
+    /**
+     * PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
      * first two), of PO_SPIN_STRIDE reveal times, +inf for never, at r / R
-     * = rho_max j / PO_SPIN_RHOS (the last repeats the one before) */
+     * = rho_max j / PO_SPIN_RHOS (the last repeats the one before)
+     */
     float *reveal;
     double rho_max;     ///< r / R of column PO_SPIN_RHOS
 } POSpinMap;
@@ -158,8 +162,10 @@ typedef struct POCodeRow {
     float step;         ///< luma pixels from one sample to the next
     float dy2;          ///< dy * dy
     float ady;          ///< |dy|
-    /** The diamond angle within the quadrant is
-     * (num_x |dx| + num_y |dy|) / (|dx| + |dy|); one of the two is 1. */
+    /**
+     * The diamond angle within the quadrant is
+     * (num_x |dx| + num_y |dy|) / (|dx| + |dy|); one of the two is 1.
+     */
     float num_x, num_y;
     float radius;       ///< R
     int base;           ///< table row or entry of the quadrant's start
@@ -264,8 +270,10 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
 }
 
 typedef struct POMaskDSPContext {
-    /** codes[x] = ff_polaroverture_code_linear(T of sample x) for x in
-     * [start, end) */
+    /**
+     * codes[x] = ff_polaroverture_code_linear(T of sample x) for x in
+     * [start, end)
+     */
     void (*codes_linear)(uint16_t *codes, const float *dir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
     /** the same with ff_polaroverture_code_spread() */
@@ -278,9 +286,11 @@ typedef struct POMaskDSPContext {
     void (*codes_spin_spread)(uint16_t *codes, const float *reveal,
                               const POCodeRow *row, ptrdiff_t start,
                               ptrdiff_t end);
-    /** lo[t], hi[t]: smallest and largest of the codes of rows x
+    /**
+     * lo[t], hi[t]: smallest and largest of the codes of rows x
      * PO_TILE_W samples at codes + t * PO_TILE_W, for t < tiles; rows are
-     * stride samples apart */
+     * stride samples apart
+     */
     void (*tile_range)(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
                        ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles);
 } POMaskDSPContext;
@@ -332,8 +342,10 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
                                  void *log_ctx);
 
-/** Sample |f| into the dir table of a curve, and into the theta table
- * too if it turns (spin). */
+/**
+ * Sample |f| into the dir table of a curve, and into the theta table
+ * too if it turns (spin).
+ */
 void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
                                    double h, int turning);
 
@@ -346,9 +358,11 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
 int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
                                double spin, double rho_max);
 
-/** The steps of ff_polaroverture_spin_init(), for slices: allocate the
+/**
+ * The steps of ff_polaroverture_spin_init(), for slices: allocate the
  * map unless it is and set its reach, fill directions [i0, i1) of
- * PO_SPIN_THETAS, then the rows after the turn. */
+ * PO_SPIN_THETAS, then the rows after the turn.
+ */
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);
 void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
                                 double spin, int i0, int i1);
@@ -366,8 +380,10 @@ void ff_polaroverture_spin_free(POSpinMap *sm);
 void ff_polaroverture_area_remap(POMask *masks, int nb_masks,
                                  uint32_t *scratch);
 
-/** The steps of ff_polaroverture_area_remap(), for slices: add the counts
- * of the codes of luma rows [y0, y1) to count[PO_NB_CODES]... */
+/**
+ * The steps of ff_polaroverture_area_remap(), for slices: add the counts
+ * of the codes of luma rows [y0, y1) to count[PO_NB_CODES]...
+ */
 void ff_polaroverture_area_count(const POMask *luma, int y0, int y1,
                                  uint32_t *count);
 /** ...turn the counts of all n luma samples into ranks... */

@@ -391,8 +391,10 @@ static int area_apply_slice(AVFilterContext *ctx, void *arg, int jobnr,
     return 0;
 }
 
-/** Area timing for the masks in the context, in slices: counts per slice,
- * summed in a fixed order, so that the ranks do not depend on threads. */
+/**
+ * Area timing for the masks in the context, in slices: counts per slice,
+ * summed in a fixed order, so that the ranks do not depend on threads.
+ */
 static void area_remap(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
@@ -467,10 +469,10 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     }
     /* the sampled curve is kept for the commands that move it */
     if (new_curve || !s->curve_tab_valid || (s->spin && !s->curve_tab_theta)) {
-        ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, s->spin != 0);
+        ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, !!s->spin);
         /* until the masks are built from it, it is not the curve in use */
         s->curve_tab_valid = 0;
-        s->curve_tab_theta = s->spin != 0;
+        s->curve_tab_theta = !!s->spin;
         s->has_direction = curve_has_direction(s->curve_tab);
         if (!s->has_direction)
             av_log(ctx, AV_LOG_WARNING, "The curve is zero or undefined in "
@@ -699,10 +701,10 @@ static void set_soft(PolarOvertureContext *s, double q)
 {
     PORamp *r = &s->ramp;
 
-    r->d = av_clip(lrint(s->softness * PO_CODE_ONE), 1, PO_CODE_NEVER);
-    r->k = lrint(q * (1 + s->softness) * PO_CODE_ONE);
-    r->m = UINT32_MAX / r->d;
-    r->invert = s->invert;
+    ff_polaroverture_ramp_init(r, lrint(q * (1 + s->softness) * PO_CODE_ONE),
+                               av_clip(lrint(s->softness * PO_CODE_ONE), 1,
+                                       PO_CODE_NEVER),
+                               s->invert);
 
     /* uniform tiles lie wholly on a plateau of the ramp: at or past its
      * end (weight 0) or before its start (full weight) */

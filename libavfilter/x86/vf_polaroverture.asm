@@ -28,8 +28,7 @@
 SECTION_RODATA 32
 
 pd_16384: times 8 dd 16384
-pd_98304: times 8 dd 98304
-pd_32767: times 8 dd 32767
+pw_32767: times 16 dw 32767
 pd_65535: times 8 dd 65535
 pd_0to7:  dd 0, 1, 2, 3, 4, 5, 6, 7
 pd_abs:   times 8 dd 0x7fffffff
@@ -232,26 +231,25 @@ cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
     NEXT_SAMPLE_THEN_RET
 %endmacro
 
-; The soft edge's weight of 8 codes (at %2) in m%1, 32-bit lanes, as
-; ff_polaroverture_ramp_weight(): u = clip(k - code, 0, d); x = (u m) >> 17;
-; x2 = (x^2 + 2^14) >> 15; w = (x2 (3 2^15 - 2 x) + 2^14) >> 15 (not
-; inverted: see BLEND_RAMP). Keeps m8 = k, m9 = d, m10 = m, m11 = 0,
-; m12 = 2^14, m14 = 3 2^15; m%3 is clobbered.
-%macro RAMP8 3
-    vpmovzxwd    m%3, %2
-    psubd        m%1, m8, m%3
-    pmaxsd       m%1, m11
-    pminsd       m%1, m9
-    pmulld       m%1, m10
-    psrld        m%1, 17
-    pmulld       m%3, m%1, m%1
-    paddd        m%3, m12
-    psrld        m%3, 15
-    pslld        m%1, 1
-    psubd        m%1, m14, m%1
-    pmulld       m%1, m%3
-    paddd        m%1, m12
-    psrld        m%1, 15
+; The soft edge's weights of 16 codes at %2 in the words of m%1, as
+; ff_polaroverture_ramp_weight() (not inverted: see BLEND_RAMP): u = d -
+; min(code - start_above + start_below, d) with saturating words is
+; clip(k - code, 0, d); x = ((u << shift) m) >> 16; x^2 and x^3 as rounded
+; Q15 products; w = 3 x^2 - 2 x^3, up to 2^15. Keeps m8 = start_above,
+; m9 = start_below, m10 = d, m11 = m, xm14 = shift; m%3 is clobbered.
+%macro RAMP16 3
+    movu         m%1, %2
+    psubusw      m%1, m8
+    paddusw      m%1, m9
+    pminuw       m%1, m10
+    psubw        m%1, m10, m%1          ; u
+    psllw        m%1, xm14
+    pmulhuw      m%1, m11               ; x
+    pmulhrsw     m%3, m%1, m%1          ; x^2
+    pmulhrsw     m%1, m%3               ; x^3
+    psubw        m%1, m%3, m%1
+    paddw        m%1, m%1
+    paddw        m%1, m%3               ; w
 %endmacro
 
 ; a soft edge: dst[x] = A and B mixed by the ramp's weight of codes[x]
@@ -259,41 +257,42 @@ cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
 %macro BLEND_RAMP 1
 cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
                                              x, t0, t1, t2
-    vpbroadcastd  m8, [rampq]
-    vpbroadcastd  m9, [rampq + 4]
-    vpbroadcastd m10, [rampq + 8]
-    pxor         m11, m11
+    vpbroadcastw  m8, [rampq + 24]
+    vpbroadcastw  m9, [rampq + 28]
+    vpbroadcastw m10, [rampq + 4]
+    vpbroadcastw m11, [rampq + 8]
+    movd        xm14, [rampq + 16]
+%if %1 == 8
+    mova         m13, [pw_32767]
+%else
     mova         m12, [pd_16384]
-    mova         m13, [pd_32767]
-    mova         m14, [pd_98304]
+%endif
     ; inverted, B's weight is 2^15 - w: the C reference's mix of A and B by
     ; 2^15 - w is exactly its mix of B and A by w
-    cmp    dword [rampq + 12], 0
+    cmp    dword [rampq + 20], 0
     je .no_invert
     xchg          aq, bq
 .no_invert:
     xor           xq, xq
     mov          t2q, widthq
-%if %1 == 8
     %define step 16
-%else
-    %define step 8
-%endif
     and          t2q, -step
     jz .tail
 .loop:
+    RAMP16         2, [codesq + 2 * xq], 4
 %if %1 == 8
-    RAMP8          2, [codesq + 2 * xq], 4
-    RAMP8          3, [codesq + 2 * xq + 16], 4
-    pminsd        m2, m13
-    pminsd        m3, m13
-    ; packssdw works within 128-bit lanes: put the quarters back in order
-    packssdw      m2, m3
-    vpermq        m2, m2, q3120
+    ; 2^15 - 1 stands in for 2^15 (see MIX16x8)
+    pminuw        m2, m13
+    MIX_VECTOR     8, m2
 %else
-    RAMP8          2, [codesq + 2 * xq], 4
+    vpmovzxwd     m3, xm2
+    vextracti128 xm2, m2, 1
+    vpmovzxwd     m2, xm2
+    MIX_VECTOR    16, m3
+    vpmovzxwd     m0, [aq + 2 * xq + 16]
+    MIX8x16        0, 1, [bq + 2 * xq + 16], m2
+    movu [dstq + 2 * xq + 16], xm0
 %endif
-    MIX_VECTOR    %1, m2
     NEXT_VECTOR_THEN_TAIL t2q
     ; the weight of one code, in t2
     movzx        t0d, word [codesq + 2 * xq]
@@ -303,19 +302,21 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     test         t1d, t1d
     cmovs        t1d, t0d
     cmp          t1d, [rampq + 4]
-    cmova        t1d, [rampq + 4]
-    imul         t1d, [rampq + 8]
-    shr          t1d, 17
+    cmova        t1d, [rampq + 4]       ; u
+    imul         t1d, [rampq + 12]
+    imul         t1d, [rampq + 8]       ; below 2^32: the low half is exact
+    shr          t1d, 16                ; x
     mov          t2d, t1d
     imul         t2d, t2d
     add          t2d, 16384
-    shr          t2d, 15
-    add          t1d, t1d
-    neg          t1d
-    add          t1d, 98304
-    imul         t2d, t1d
-    add          t2d, 16384
-    shr          t2d, 15
+    shr          t2d, 15                ; x^2
+    mov          t0d, t2d
+    imul         t0d, t1d
+    add          t0d, 16384
+    shr          t0d, 15                ; x^3
+    lea          t2d, [t2d + 2 * t2d]
+    sub          t2d, t0d
+    sub          t2d, t0d               ; w
     MIX_SAMPLE    %1, t2d
     NEXT_SAMPLE_THEN_RET
 %endmacro

@@ -128,10 +128,9 @@ static void check_polaroverture(int depth)
         for (int r = 0; r < 8; r++) {
             /* narrow and wide ramps, reaching 0 below, inside and above
              * the codes */
-            ramp.d      = r & 1 ? 1 + rnd() % 64 : 1 + rnd() % 65535;
-            ramp.m      = UINT32_MAX / ramp.d;
-            ramp.k      = rnd() % (2 * 65536);
-            ramp.invert = r & 2 ? 1 : 0;
+            unsigned d = r & 1 ? 1 + rnd() % 64 : 1 + rnd() % 65535;
+
+            ff_polaroverture_ramp_init(&ramp, rnd() % (2 * 65536), d, r & 2);
             randomize_codes(codes, ramp.k - ramp.d / 2);
             CHECK_ROWS(&ramp)
         }
@@ -144,7 +143,7 @@ static void randomize_curve(float *dir)
 {
     for (int i = 0; i < PO_CURVE_STEPS + 2; i++) {
         unsigned kind = rnd() % 64;
-        dir[i] = kind == 0 ? 0.0f :
+        dir[i] = !kind     ? 0.0f :
                  kind == 1 ? INFINITY :
                  kind == 2 ? NAN :
                  (rnd() & 0xFFFFFF) / (float)(1 << 23);

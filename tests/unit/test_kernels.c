@@ -39,14 +39,18 @@ static void fill(uint16_t *p, int n, int depth)
 
 static PORamp make_ramp(int k, unsigned d, int invert)
 {
-    return (PORamp){ .k = k, .d = d, .m = UINT32_MAX / d, .invert = invert };
+    PORamp r;
+
+    ff_polaroverture_ramp_init(&r, k, d, invert);
+    return r;
 }
 
 START_TEST(test_ramp_weight)
 {
-    /* the fixed-point ramp follows smoothstep((k - code) / d) within 3 in
-     * 32768, and is exactly 0 and PO_WEIGHT_ONE on its plateaus, which is
-     * what the filter's tile classes rely on */
+    /* the fixed-point ramp follows smoothstep((k - code) / d) within 5 in
+     * 32768 (the position and the cube are each rounded to 15 bits), and is
+     * exactly 0 and PO_WEIGHT_ONE on its plateaus, which is what the
+     * filter's tile classes rely on */
     for (int iter = 0; iter < 200; iter++) {
         unsigned d = 1 + rnd() % 32760;
         int k = rnd() % 70000;
@@ -59,7 +63,7 @@ START_TEST(test_ramp_weight)
             unsigned got = ff_polaroverture_ramp_weight(&r, c);
             if (invert)
                 want = PO_WEIGHT_ONE - want;
-            ck_assert_msg(fabs(got - want) <= 3, "k %d d %u code %u: %u, want %.1f", k, d, c, got, want);
+            ck_assert_msg(fabs(got - want) <= 5, "k %d d %u code %u: %u, want %.1f", k, d, c, got, want);
             if ((int)c >= k)
                 ck_assert_uint_eq(got, invert ? PO_WEIGHT_ONE : 0);
             if ((int)c <= k - (int)d)
