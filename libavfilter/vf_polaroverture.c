@@ -342,9 +342,10 @@ static int switches_early(const POMask *m)
 }
 
 typedef struct MaskJob {
-    POMask *mask;
+    int nb_masks;
+    POMask *masks;
+    POPolarParams pp[2];        ///< of each mask
     const POCurve *curve;
-    const POPolarParams *pp;
     const POMaskDSPContext *dsp;
     enum POCodeMap codes;
 } MaskJob;
@@ -412,15 +413,20 @@ static void area_remap(AVFilterContext *ctx)
                           FFMIN(s->area_jobs, s->masks[i].tiles_y));
 }
 
+/* a slice of every mask, so that one pass over the threads builds all */
 static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const MaskJob *job = arg;
-    int n = job->mask->tiles_y;
 
-    ff_polaroverture_mask_tile_rows(job->mask, job->curve, job->pp, job->dsp,
-                                    job->codes,
-                                    ff_slice_pos(n, jobnr, nb_jobs),
-                                    ff_slice_pos(n, jobnr + 1, nb_jobs));
+    for (int i = 0; i < job->nb_masks; i++) {
+        POMask *m = &job->masks[i];
+        int n = m->tiles_y;
+
+        ff_polaroverture_mask_tile_rows(m, job->curve, &job->pp[i], job->dsp,
+                                        job->codes,
+                                        ff_slice_pos(n, jobnr, nb_jobs),
+                                        ff_slice_pos(n, jobnr + 1, nb_jobs));
+    }
     return 0;
 }
 
@@ -444,6 +450,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POMask fresh[2] = { { 0 } };
+    MaskJob job;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
     int ret;
@@ -510,19 +517,22 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         }
     }
 
+    job.nb_masks = s->nb_masks;
+    job.masks    = masks;
+    job.curve    = s->curve_tab;
+    job.dsp      = &s->mask_dsp;
+    job.codes    = codes;
     for (int i = 0; i < s->nb_masks; i++) {
-        MaskJob job = { .mask = &masks[i], .curve = s->curve_tab, .pp = &pp,
-                        .dsp = &s->mask_dsp, .codes = codes };
-
         if (fresh[i].codes) {
             ff_polaroverture_mask_free(&masks[i]);
             masks[i] = fresh[i];
         }
-        pp.log2_sx = i ? desc->log2_chroma_w : 0;
-        pp.log2_sy = i ? desc->log2_chroma_h : 0;
-        ff_filter_execute(ctx, mask_slice, &job, NULL,
-                          FFMIN(masks[i].tiles_y, nb_jobs));
+        job.pp[i] = pp;
+        job.pp[i].log2_sx = i ? desc->log2_chroma_w : 0;
+        job.pp[i].log2_sy = i ? desc->log2_chroma_h : 0;
     }
+    ff_filter_execute(ctx, mask_slice, &job, NULL,
+                      FFMIN(masks[s->nb_masks - 1].tiles_y, nb_jobs));
     s->curve_tab_valid = 1;
     if (s->has_direction && s->transition == TRANSITION_POLAR &&
         !switches_early(masks))

@@ -27,6 +27,18 @@ for cmd in "curve rose3" "x0 0" "y0 H" "reach 0.5" "softness 0.2" "easing in" "i
     check "command '$cmd': it changed the output" test "$(frames_of cmd 15 31)" != "$(frames_of base 15 31)"
 done
 
+# commands in a row: each build starts from the curve in use, which is
+# sampled again only when the curve changes (frames 15 and 18 on)
+for seq in "curve rose3|x0 0|curve=rose3:x0=0" "spin 2|reach 0.5|curve=cos:spin=2:reach=0.5" \
+           "curve cos(|x0 0|curve=cos:x0=0" "x0 0|curve cardioid|curve=cardioid:x0=0"; do
+    first=${seq%%|*} rest=${seq#*|}
+    second=${rest%%|*} direct=${rest#*|}
+    run "0.6 polaroverture $first; 0.72 polaroverture $second;" "curve=cos" cmd
+    run "" "$direct" direct
+    check_eq "commands '$first', then '$second': frames after both as if set from the start" \
+        "$(frames_of cmd 18 31)" "$(frames_of direct 18 31)"
+done
+
 # geometry commands build new masks; softness, easing and invert only move
 # the edge, which every frame sets up, and build nothing
 for cmd in "curve rose3" "x0 0" "reach 0.5" "spin 2" "softness 0.2" "easing in" "invert 1"; do

@@ -27,6 +27,29 @@ for fmt in yuv420p yuv422p10 yuv440p yuv411p yuv410p yuvj420p yuva420p10 yuva444
     done
 done
 
+# runtime commands rebuild the masks in slices: the same commands at the
+# same timestamps give the same frames with any number of threads, and with
+# the C kernels
+printf '%s\n' "0.12 polaroverture x0 W/4; 0.2 polaroverture spin 2; 0.28 polaroverture curve rose3; 0.36 polaroverture reach 0.8;" > "$WORK/cmds.txt"
+for opts in "curve=cos:duration=0.5" "curve=cardioid:timing=area:softness=0.2:duration=0.5"; do
+    g="testsrc2=s=642x360:r=25:d=0.6,format=yuv420p,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=642x360:r=25:d=0.6,format=yuv420p[b];[a][b]polaroverture=$opts"
+    one=$(md5_of 1 "$g")
+    same=1
+    for n in 2 3; do
+        [ "$(md5_of $n "$g")" = "$one" ] || same=0
+    done
+    plain=$(ff -loglevel verbose -cpuflags 0 -filter_complex_threads 2 -filter_complex "$g" \
+            -bitexact -f framemd5 - 2>"$WORK/cpuflags.log" | grep -v '^#')
+    grep -q "polaroverture.* C kernels" "$WORK/cpuflags.log" || plain="ran with SIMD"
+    # and the commands did change the output
+    [ "$(md5_of 1 "$(echo "$g" | sed 's/,sendcmd=[^[]*//')")" != "$one" ] || same=0
+    if [ -n "$one" ] && [ $same -eq 1 ] && [ "$plain" = "$one" ]; then
+        ok "$opts, 4 commands: 1, 2 and 3 threads and the C kernels give identical frames"
+    else
+        notok "$opts, 4 commands: 1, 2 and 3 threads and the C kernels give identical frames"
+    fi
+done
+
 # SIMD: the output with SIMD disabled (-cpuflags 0) is the same, bit for bit;
 # the sources make each format natively, so no conversion (whose SIMD
 # differs) comes in between
