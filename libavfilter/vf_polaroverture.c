@@ -107,7 +107,6 @@ typedef struct PolarOvertureContext {
     int has_direction;          ///< the curve is positive somewhere
     uint32_t *area_scratch;     ///< PO_NB_CODES counts per slice
     int area_jobs;
-    POSpinMap spin_map;
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
     int hard;                   ///< per frame: a hard switch at hard_cut
@@ -315,7 +314,6 @@ static av_cold void uninit(AVFilterContext *ctx)
     free_masks(s->masks);
     av_freep(&s->curve_tab);
     av_freep(&s->area_scratch);
-    ff_polaroverture_spin_free(&s->spin_map);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
         av_freep(&s->tile_weight[i]);
     av_frame_free(&s->main_pending);
@@ -351,16 +349,16 @@ typedef struct MaskJob {
 } MaskJob;
 
 typedef struct SpinJob {
+    POSpinMap *map;
     const POCurve *curve;
     double spin;
 } SpinJob;
 
 static int spin_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
-    PolarOvertureContext *s = ctx->priv;
     const SpinJob *job = arg;
 
-    ff_polaroverture_spin_rows(&s->spin_map, job->curve, job->spin,
+    ff_polaroverture_spin_rows(job->map, job->curve, job->spin,
                                ff_slice_pos(PO_SPIN_THETAS, jobnr, nb_jobs),
                                ff_slice_pos(PO_SPIN_THETAS, jobnr + 1,
                                             nb_jobs));
@@ -450,6 +448,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POMask fresh[2] = { { 0 } };
+    POSpinMap spin = { NULL };
     MaskJob job;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
@@ -490,17 +489,17 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         /* the farthest sample, chroma included, is within a pixel of the
          * frame */
         double far = 0;
-        SpinJob job = { s->curve_tab, s->spin };
+        SpinJob job = { &spin, s->curve_tab, s->spin };
 
         for (int c = 0; c < 4; c++)
             far = FFMAX(far, hypot((c & 1 ? w : -1) - pp.x0,
                                    (c & 2 ? h : -1) - pp.y0));
-        ret = ff_polaroverture_spin_alloc(&s->spin_map, far / pp.radius);
+        ret = ff_polaroverture_spin_alloc(&spin, far / pp.radius);
         if (ret < 0)
             return ret;
         ff_filter_execute(ctx, spin_slice, &job, NULL, nb_jobs);
-        ff_polaroverture_spin_wrap(&s->spin_map);
-        pp.spin = &s->spin_map;
+        ff_polaroverture_spin_wrap(&spin);
+        pp.spin = &spin;
     }
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
@@ -513,6 +512,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
             av_log(ctx, AV_LOG_ERROR,
                    "Cannot allocate the %dx%d mask: out of memory\n", mw, mh);
             free_masks(fresh);
+            ff_polaroverture_spin_free(&spin);
             return ret;
         }
     }
@@ -533,6 +533,8 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     }
     ff_filter_execute(ctx, mask_slice, &job, NULL,
                       FFMIN(masks[s->nb_masks - 1].tiles_y, nb_jobs));
+    /* the map is as large as a mask at 1080p: not kept */
+    ff_polaroverture_spin_free(&spin);
     s->curve_tab_valid = 1;
     if (s->has_direction && s->transition == TRANSITION_POLAR &&
         !switches_early(masks))
