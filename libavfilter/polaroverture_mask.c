@@ -128,12 +128,13 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
         for (int q = 0; q < 4; q++) {
             double theta = q * M_PI_2 + a;
             vars[0] = theta > M_PI ? theta - 2 * M_PI : theta;
-            curve->dir[q * quarter + j] = fabs(av_expr_eval(expr, vars, NULL));
+            curve->rdir[q * quarter + j] =
+                1 / fabs(av_expr_eval(expr, vars, NULL));
         }
     }
     vars[0] = 0;
-    curve->dir[PO_CURVE_STEPS] = fabs(av_expr_eval(expr, vars, NULL));
-    curve->dir[PO_CURVE_STEPS + 1] = curve->dir[PO_CURVE_STEPS];
+    curve->rdir[PO_CURVE_STEPS] = 1 / fabs(av_expr_eval(expr, vars, NULL));
+    curve->rdir[PO_CURVE_STEPS + 1] = curve->rdir[PO_CURVE_STEPS];
 
     if (!turning)
         return;
@@ -272,7 +273,7 @@ static void code_rows(POCodeRow row[2], int *split, const POPolarParams *pp,
         .step    = 1 << pp->log2_sx,
         .dy2     = dy * dy,
         .ady     = fabsf(dy),
-        .radius  = pp->radius,
+        .inv_radius = 1 / pp->radius,
         .quarter = quarter,
     };
 
@@ -444,7 +445,7 @@ static void mask_row(POMask *m, const POCurve *curve, const POPolarParams *pp,
                      const POMaskDSPContext *dsp, enum POCodeMap map, int y)
 {
     uint16_t *codes = m->codes + (size_t)y * m->width;
-    const float *table = pp->spin ? pp->spin->reveal : curve->dir;
+    const float *table = pp->spin ? pp->spin->reveal : curve->rdir;
     void (*kernel)(uint16_t *codes, const float *table, const POCodeRow *row,
                    ptrdiff_t start, ptrdiff_t end);
     POCodeRow row[2];

@@ -60,10 +60,11 @@ typedef struct POCurve {
     /** at theta = -pi + 2 pi i / STEPS, for a turning curve only */
     float theta[PO_CURVE_STEPS + 1];
     /**
-     * at diamond angle 4 i / STEPS; the last entry repeats the one before,
-     * so that a lookup at diamond angle 4 reads no further
+     * 1 / |f| at diamond angle 4 i / STEPS (+inf where f is 0, 0 at a
+     * pole): a threshold is then a product; the last entry repeats the one
+     * before, so that a lookup at diamond angle 4 reads no further
      */
-    float dir[PO_CURVE_STEPS + 2];
+    float rdir[PO_CURVE_STEPS + 2];
 } POCurve;
 
 /**
@@ -167,7 +168,7 @@ typedef struct POCodeRow {
      * (num_x |dx| + num_y |dy|) / (|dx| + |dy|); one of the two is 1.
      */
     float num_x, num_y;
-    float radius;       ///< R
+    float inv_radius;   ///< 1 / R
     int base;           ///< table row or entry of the quadrant's start
     float quarter;      ///< table rows or entries per quadrant
     /* a turning curve's map (POSpinMap) only */
@@ -207,21 +208,20 @@ static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
 }
 
 /**
- * Switching threshold T of sample x of a row: r / (R |f|), |f| interpolated
- * from the dir table; +inf where |f| is 0 or undefined.
+ * Switching threshold T of sample x of a row: r / (R |f|), 1 / |f|
+ * interpolated from the rdir table; +inf or NaN (never) where |f| is 0 or
+ * undefined.
  */
 static av_always_inline float
-ff_polaroverture_row_threshold(const float *dir, const POCodeRow *row,
+ff_polaroverture_row_threshold(const float *rdir, const POCodeRow *row,
                                ptrdiff_t x)
 {
     float u, r = ff_polaroverture_row_polar(row, x, &u);
     int iu = (int)u;
-    const float *v = dir + row->base + iu;
-    float f = ff_polaroverture_lerp(v[0], v[1], u - (float)iu);
+    const float *v = rdir + row->base + iu;
 
-    if (!(f > 0))
-        return INFINITY;
-    return r / (row->radius * f);
+    return r * row->inv_radius * ff_polaroverture_lerp(v[0], v[1],
+                                                       u - (float)iu);
 }
 
 /**
@@ -274,10 +274,10 @@ typedef struct POMaskDSPContext {
      * codes[x] = ff_polaroverture_code_linear(T of sample x) for x in
      * [start, end)
      */
-    void (*codes_linear)(uint16_t *codes, const float *dir,
+    void (*codes_linear)(uint16_t *codes, const float *rdir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
     /** the same with ff_polaroverture_code_spread() */
-    void (*codes_spread)(uint16_t *codes, const float *dir,
+    void (*codes_spread)(uint16_t *codes, const float *rdir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
     /** the same for a turning curve: T is ff_polaroverture_row_reveal() */
     void (*codes_spin_linear)(uint16_t *codes, const float *reveal,
@@ -343,7 +343,7 @@ int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
                                  void *log_ctx);
 
 /**
- * Sample |f| into the dir table of a curve, and into the theta table
+ * Sample 1 / |f| into the rdir table of a curve, and |f| into the theta table
  * too if it turns (spin).
  */
 void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,

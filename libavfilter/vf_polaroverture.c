@@ -325,7 +325,7 @@ static av_cold void uninit(AVFilterContext *ctx)
 static int curve_has_direction(const POCurve *curve)
 {
     for (int i = 0; i <= PO_CURVE_STEPS; i++)
-        if (curve->dir[i] > 0)
+        if (curve->rdir[i] < INFINITY)     /* false for NaN */
             return 1;
     return 0;
 }

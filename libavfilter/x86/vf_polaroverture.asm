@@ -335,7 +335,7 @@ BLEND_RAMP 16
 ; quadrant for any dx, and r is clipped to the map) and stored sample by
 ; sample.
 
-; row constants: m7 = base, m8 = R (curve) or rho_scale (spin), m9 = |dy|
+; row constants: m7 = base, m8 = 1 / R (curve) or rho_scale (spin), m9 = |dy|
 ; num_y quarter, m10 = num_x quarter, m11 = |dy|, m12 = dy^2, m13 = dx0,
 ; m14 = step, m15 = x of the vector's samples
 %macro ROW_CONSTANTS 1 ; offset of m8's field
@@ -407,7 +407,7 @@ BLEND_RAMP 16
 %macro THRESHOLD_CODES 2
 %ifidn %1, curve
 cglobal polaroverture_codes_%2, 5, 7, 16, codes, table, row, start, end, x, t0
-    ROW_CONSTANTS 24                    ; R
+    ROW_CONSTANTS 24                    ; 1 / R
 %else
 cglobal polaroverture_codes_spin_%2, 5, 7, 16, 2 * mmsize, codes, table, row, \
                                                            start, end, x, t0
@@ -428,10 +428,10 @@ cglobal polaroverture_codes_spin_%2, 5, 7, 16, 2 * mmsize, codes, table, row, \
     paddd         m4, m7
 %ifidn %1, curve
     GATHER_PAIR    2, 1, 6, 4, 5
-    LERP           5, 2, 3, 1, 4        ; |f|
-    mulps         m1, m5, m8
-    divps         m0, m1                ; T = r / (R |f|)
-    vcmpps        m2, m5, [ps_0], 0x1e  ; |f| > 0, false for NaN
+    LERP           5, 2, 3, 1, 4        ; 1 / |f|
+    mulps         m0, m8
+    mulps         m0, m5                ; T = r / R / |f|
+    pcmpeqd       m2, m2                ; (|f| = 0 or NaN: T is inf or NaN)
 %else
     pmulld        m4, [rsp]
     mulps         m0, m8

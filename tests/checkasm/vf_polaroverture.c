@@ -138,7 +138,8 @@ static void check_polaroverture(int depth)
     }
 }
 
-/* |f| by direction: smooth values, with zeros, poles and NaN among them */
+/* 1 / |f| by direction: smooth values, with poles, zeros and NaN among
+ * them */
 static void randomize_curve(float *dir)
 {
     for (int i = 0; i < PO_CURVE_STEPS + 2; i++) {
@@ -178,7 +179,7 @@ static void randomize_code_row(POCodeRow *row, int i, int spin)
     row->ady     = fabsf(dy);
     row->num_x   = rnd() & 1;
     row->num_y   = 1 - row->num_x;
-    row->radius  = 1 + (rnd() % 400000) / 100.0f;
+    row->inv_radius = 1 / (1 + (rnd() % 400000) / 100.0f);
     row->quarter = quarter;
     row->base    = (rnd() % 4) * quarter;
     /* the map reaching from a quarter of the row to beyond it */

@@ -27,7 +27,7 @@ static double threshold_at(const POCurve *curve, const POPolarParams *pp,
     if (pp->spin)
         return ff_polaroverture_row_reveal(pp->spin->reveal, &row[x >= split],
                                            x);
-    return ff_polaroverture_row_threshold(curve->dir, &row[x >= split], x);
+    return ff_polaroverture_row_threshold(curve->rdir, &row[x >= split], x);
 }
 
 static uint16_t linear_code(double t)
@@ -180,9 +180,9 @@ START_TEST(test_nonfinite_curves)
     POPolarParams pp = { .x0 = 4, .y0 = 4, .radius = 8 };
     POCurve *absf;
 
-    /* 0/0 is NaN everywhere: nothing switches */
+    /* 0/0 is NaN everywhere: nothing switches (T is NaN) */
     absf = sample("0/0", 8, 8);
-    ck_assert(isinf(threshold_at(absf, &pp, 1, 2)));
+    ck_assert(isnan(threshold_at(absf, &pp, 1, 2)));
     ck_assert_uint_eq(linear_code(threshold_at(absf, &pp, 1, 2)),
                       PO_CODE_NEVER);
     av_free(absf);
@@ -194,7 +194,8 @@ START_TEST(test_nonfinite_curves)
 
     /* sqrt of a negative number is NaN; zero is zero */
     absf = sample("sqrt(-1-theta*theta)", 8, 8);
-    ck_assert(isinf(threshold_at(absf, &pp, 7, 1)));
+    ck_assert_uint_eq(linear_code(threshold_at(absf, &pp, 7, 1)),
+                      PO_CODE_NEVER);
     av_free(absf);
     absf = sample("0", 8, 8);
     ck_assert(isinf(threshold_at(absf, &pp, 7, 1)));
