@@ -200,10 +200,12 @@ static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
     float dx = (float)x * row->step + row->dx0;
     float ax = fabsf(dx);
     float s = ax + row->ady;
+    float q = (ax * row->num_x + row->ady * row->num_y) * row->quarter / s;
 
-    /* the center itself: any direction will do */
-    *u = s > 0 ? (ax * row->num_x + row->ady * row->num_y) * row->quarter / s
-               : 0;
+    /* NaN at the center itself (0 / 0), where any direction will do, and
+     * for a center beyond float range (inf / inf): direction 0, as the
+     * kernels' maxps gives */
+    *u = q > 0 ? q : 0;
     return sqrtf(dx * dx + row->dy2);
 }
 

@@ -175,6 +175,9 @@ static void randomize_code_row(POCodeRow *row, int i, int spin)
     row->step    = 1 << (rnd() % 3);
     row->dx0     = i & 3 ? -((int)(rnd() % 4400) / 4.0f - 100)
                          : -(float)(rnd() % MAX_WIDTH);
+    /* a center beyond float range: infinite dx and r */
+    if (i % 16 == 5)
+        row->dx0 = i & 16 ? INFINITY : -INFINITY;
     row->dy2     = dy * dy;
     row->ady     = fabsf(dy);
     row->num_x   = rnd() & 1;

@@ -89,6 +89,15 @@ log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel warning -filter_complex \
       "testsrc2=s=$S:r=25:d=1[a];smptehdbars=s=$S:r=25:d=1[b];[a][b]polaroverture=x0=1e300:duration=0.4" -f null - 2>&1)
 check "x0=1e300: the cut is warned about" sh -c 'echo "$0" | grep -qF "Nothing switches before the transition ends, which is a cut: the start point (x0 1e+300, y0 23.5) is too far from the frame for reach 1"' "$log"
 
+# a start point beyond float range: the C and the SIMD thresholds agree
+# (nothing switches) and neither reads outside its tables
+for opt in "x0=1e300" "y0=-1e300:spin=1" "x0=-1e39:timing=area"; do
+    g="testsrc2=s=$S:r=25:d=1[a];smptehdbars=s=$S:r=25:d=1[b];[a][b]polaroverture=$opt:duration=0.4"
+    simd=$(crc_of "$g")
+    plain=$(ff -cpuflags 0 -filter_complex "$g" -bitexact -f framecrc - | awk -F', *' '/^[0-9]/ { print $2, $6 }')
+    check_eq "$opt: 25 frames with the C kernels, as with SIMD" "$(echo "$plain" | wc -l) $plain" "25 $simd"
+done
+
 # start: offset=-1 waits for the command; it starts at the next main frame (20)
 printf '%s\n' "0.8 polaroverture start;" > "$WORK/cmds.txt"
 crc_of "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=-1:duration=0.4" > "$WORK/start.crc"
