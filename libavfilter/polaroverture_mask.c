@@ -228,18 +228,6 @@ void ff_polaroverture_spin_wrap(POSpinMap *sm)
            2 * PO_SPIN_STRIDE * sizeof(*sm->reveal));
 }
 
-av_cold int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
-                                      double spin, double rho_max)
-{
-    int ret = ff_polaroverture_spin_alloc(sm, rho_max);
-
-    if (ret < 0)
-        return ret;
-    ff_polaroverture_spin_rows(sm, curve, spin, 0, PO_SPIN_THETAS);
-    ff_polaroverture_spin_wrap(sm);
-    return 0;
-}
-
 void ff_polaroverture_spin_free(POSpinMap *sm)
 {
     av_freep(&sm->reveal);

@@ -352,18 +352,11 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
                                    double h, int turning);
 
 /**
- * Build the reveal-time map of a curve turning by spin radians, for samples
- * up to rho_max R from the center into a zeroed map or over one built
- * before.
- * @return 0 or AVERROR(ENOMEM)
- */
-int ff_polaroverture_spin_init(POSpinMap *sm, const POCurve *curve,
-                               double spin, double rho_max);
-
-/**
- * The steps of ff_polaroverture_spin_init(), for slices: allocate the
- * map unless it is and set its reach, fill directions [i0, i1) of
+ * Build the reveal-time map of a curve turning by spin radians, in slices:
+ * allocate the map (zeroed before, or built before) unless it is and set
+ * its reach, rho_max R from the center, fill directions [i0, i1) of
  * PO_SPIN_THETAS, then the rows after the turn.
+ * @return 0 or AVERROR(ENOMEM)
  */
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);
 void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,

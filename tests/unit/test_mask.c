@@ -321,6 +321,19 @@ START_TEST(test_linear_final_jump)
 }
 END_TEST
 
+/* the reveal map of a curve turning by spin, in one slice */
+static int spin_map(POSpinMap *sm, const POCurve *curve, double spin,
+                    double rho_max)
+{
+    int ret = ff_polaroverture_spin_alloc(sm, rho_max);
+
+    if (ret < 0)
+        return ret;
+    ff_polaroverture_spin_rows(sm, curve, spin, 0, PO_SPIN_THETAS);
+    ff_polaroverture_spin_wrap(sm);
+    return 0;
+}
+
 /* farthest corner of a w x h frame, one pixel out, from (x0, y0), in R */
 static double farthest(double x0, double y0, int w, int h, double radius)
 {
@@ -337,7 +350,7 @@ START_TEST(test_spin_reveal)
     POCurve *absf = sample("cos", 100, 100);
     POSpinMap sm = { NULL };
 
-    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, spin,
+    ck_assert_int_eq(spin_map(&sm, absf, spin,
                      farthest(50, 50, 100, 100, 100)), 0);
     pp.spin = &sm;
     for (int y = 1; y < 100; y += 7) {
@@ -370,7 +383,7 @@ START_TEST(test_spin_circle_unchanged)
     POCurve *absf = sample("circle", 40, 20);
     POSpinMap sm = { NULL };
 
-    ck_assert_int_eq(ff_polaroverture_spin_init(&sm, absf, 3,
+    ck_assert_int_eq(spin_map(&sm, absf, 3,
                      farthest(20, 10, 40, 20, 40)), 0);
     for (int y = 0; y < 20; y++)
         for (int x = 0; x < 40; x++) {
