@@ -140,7 +140,7 @@ check: ffmpeg
 check-unit check-fate check-integration: ffmpeg
 	@tests/run-tests $(BUILDDIR) $(@:check-%=%)
 
-CHECK_VERSIONS ?= 8.1.2 7.1.5
+CHECK_VERSIONS ?= 8.1.2 7.1.5 5.1.9
 check-versions:
 	@for v in $(CHECK_VERSIONS); do \
 	    tarball=$$(tools/fetch-ffmpeg $$v) || exit 1; \

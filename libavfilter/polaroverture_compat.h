@@ -22,6 +22,9 @@
 #ifndef AVFILTER_POLAROVERTURE_COMPAT_H
 #define AVFILTER_POLAROVERTURE_COMPAT_H
 
+#include "libavutil/frame.h"
+#include "libavutil/version.h"
+
 #include "version.h"
 
 /* FFmpeg 8.0 (libavfilter 11) wrapped the public AVFilter in FFFilter. */
@@ -31,6 +34,53 @@
 #else
 #define PO_FILTER            AVFilter
 #define PO_PUBLIC(field)     .field
+#endif
+
+/* FFmpeg 6.0 (libavutil 58.2) renamed AVFrame.pkt_duration to duration. */
+#if LIBAVUTIL_VERSION_INT >= AV_VERSION_INT(58, 2, 100)
+#define PO_DURATION(frame)   ((frame)->duration)
+#else
+#define PO_DURATION(frame)   ((frame)->pkt_duration)
+#endif
+
+/*
+ * FFmpeg 7.1 (libavfilter 10) moved the link's frame rate into the
+ * internal FilterLink, gave query_formats the const context and the format
+ * configurations (before, both were on the context and its links) and
+ * added ff_slice_pos().
+ */
+#if LIBAVFILTER_VERSION_MAJOR < 10
+#include "avfilter.h"
+#include "formats.h"
+#include "internal.h"
+
+typedef AVFilterLink FilterLink;
+
+static inline FilterLink *ff_filter_link(AVFilterLink *link)
+{
+    return link;
+}
+
+/* the first index of slice jobnr of nb_jobs over [0, total) */
+static inline int ff_slice_pos(int total, int jobnr, int nb_jobs)
+{
+    return (int)((int64_t)total * jobnr / nb_jobs);
+}
+
+#define ff_set_common_formats2(ctx, cfg_in, cfg_out, formats) \
+    ff_set_common_formats((AVFilterContext *)(ctx), formats)
+
+/* query_formats() is the filter's own, with the later signature */
+#define FILTER_QUERY_FUNC2(func)                                        \
+    .formats.query_func = po_query_formats_ctx,                         \
+    .formats_state      = FF_FILTER_FORMATS_QUERY_FUNC
+#define PO_QUERY_FORMATS_CTX(func)                                      \
+static int po_query_formats_ctx(AVFilterContext *ctx)                   \
+{                                                                       \
+    return func(ctx, NULL, NULL);                                       \
+}
+#else
+#define PO_QUERY_FORMATS_CTX(func)
 #endif
 
 #endif /* AVFILTER_POLAROVERTURE_COMPAT_H */

@@ -260,6 +260,7 @@ static int query_formats(const AVFilterContext *ctx,
     }
     return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
 }
+PO_QUERY_FORMATS_CTX(query_formats)
 
 static int check_reach(AVFilterContext *ctx, double reach)
 {
@@ -903,7 +904,7 @@ static void follow_on(AVFilterContext *ctx, int in, AVFrame *f)
         }
     }
     s->last_in_pts[in] = f->pts;
-    s->last_in_duration[in] = f->duration;
+    s->last_in_duration[in] = PO_DURATION(f);
 }
 
 /**
@@ -939,7 +940,7 @@ static int take_frame(AVFilterContext *ctx, int in, AVFrame *f)
     }
     in_pts = f->pts;
     f->pts = to_out(ctx, in, f->pts);
-    f->duration = to_out(ctx, in, f->duration);
+    PO_DURATION(f) = to_out(ctx, in, PO_DURATION(f));
     if (f->pts < -MAX_TICKS || f->pts > MAX_TICKS) {
         av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp "
                "(%"PRId64" in %d/%d) too large for the output time base\n",
@@ -992,7 +993,7 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a,
         return ret;
     }
     out->pts = pts;
-    out->duration = duration;
+    PO_DURATION(out) = duration;
 
     set_progress(s, t);
     td = (ThreadData){ .out = out, .a = a, .b = b };
@@ -1221,7 +1222,7 @@ static int64_t hold_step(AVFilterContext *ctx)
     AVRational rate = ff_filter_link(ctx->inputs[0])->frame_rate;
 
     /* main's own step, from its last frame or its rate, if it has one */
-    if (s->main_last->duration > 0 || (rate.num > 0 && rate.den > 0))
+    if (PO_DURATION(s->main_last) > 0 || (rate.num > 0 && rate.den > 0))
         return frame_step(ctx, 0);
     return FFMAX(1, s->duration_pts / 25);
 }
@@ -1259,7 +1260,7 @@ static int activate_main_ended(AVFilterContext *ctx)
     if (s->second_cur &&
         s->start_pts + second_time(s, s->second_cur->pts) > s->last_out_pts) {
         t = second_time(s, s->second_cur->pts);
-        duration = s->second_cur->duration;
+        duration = PO_DURATION(s->second_cur);
     } else {
         ret = next_second(ctx);
         if (ret == 1) {
@@ -1361,13 +1362,13 @@ static int activate(AVFilterContext *ctx)
             if (s->second_eof && !ff_inlink_queued_frames(ctx->inputs[1]) &&
                 second_time(s, s->second_cur->pts) < s->pass_from &&
                 (ret = output_blend(ctx, frame, s->second_cur, t, frame->pts,
-                                    frame->duration)) < 0)
+                                    PO_DURATION(frame))) < 0)
                 return ret;
             return enter_after(ctx);
         }
 
         ret = output_blend(ctx, frame, s->second_cur, t, frame->pts,
-                           frame->duration);
+                           PO_DURATION(frame));
         av_frame_free(&s->main_last);
         s->main_last = frame;
         s->main_pending = NULL;

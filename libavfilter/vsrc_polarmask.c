@@ -196,7 +196,7 @@ static int activate(AVFilterContext *ctx)
     if (!frame)
         return AVERROR(ENOMEM);
     frame->pts = s->pts++;
-    frame->duration = 1;
+    PO_DURATION(frame) = 1;
     return ff_filter_frame(outlink, frame);
 }
 

@@ -37,11 +37,12 @@ check_eq "curve infinite everywhere: B from p > 0" "$(sed -n 2p "$WORK/inf.crc" 
 # mixed input formats: the common format is negotiated (the CLI converts one)
 run_ok "mixed formats yuv420p and rgb24" 25 "" \
     "testsrc2=s=$S:r=25:d=1,format=yuv420p[a];smptehdbars=s=$S:r=25:d=1,format=rgb24[b];[a][b]polaroverture=duration=0.4"
-# odd sizes with 4:2:0, 1x1, 10 bit with alpha
+# odd sizes with 4:2:0, 1x1, 10 bit with alpha (RGB first: the color
+# source of FFmpeg 5.1 rounds a 4:2:0 size down to even)
 run_ok "odd size with 4:2:0" 25 "" \
-    "color=c=red:s=33x17:r=25:d=1,format=yuv420p[a];color=c=blue:s=33x17:r=25:d=1,format=yuv420p[b];[a][b]polaroverture=duration=0.4"
+    "color=c=red:s=33x17:r=25:d=1,format=rgb24,format=yuv420p[a];color=c=blue:s=33x17:r=25:d=1,format=rgb24,format=yuv420p[b];[a][b]polaroverture=duration=0.4"
 run_ok "1x1 frames" 25 "" \
-    "color=c=red:s=1x1:r=25:d=1,format=yuv420p[a];color=c=blue:s=1x1:r=25:d=1,format=yuv420p[b];[a][b]polaroverture=softness=0.5:duration=0.4"
+    "color=c=red:s=1x1:r=25:d=1,format=rgb24,format=yuv420p[a];color=c=blue:s=1x1:r=25:d=1,format=rgb24,format=yuv420p[b];[a][b]polaroverture=softness=0.5:duration=0.4"
 run_ok "10 bit with alpha" 25 "" \
     "testsrc2=s=$S:r=25:d=1,format=yuva444p10[a];color=c=0x3060a080:s=$S:r=25:d=1,format=yuva444p10[b];[a][b]polaroverture=duration=0.4"
 # different time bases

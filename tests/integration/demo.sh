@@ -25,7 +25,12 @@ check_eq "make demo A=... B=...: the video has A's size" \
 # a rotated phone clip (a display matrix of 90 degrees on a 320x240 clip)
 # with a space in its name, and an image of another aspect: portrait output,
 # the image letterboxed
-ff -display_rotation 90 -i clip.mp4 -c copy "my phone clip.mp4"
+# (FFmpeg 5.1 has no -display_rotation: the mov muxer's rotate tag)
+if [ "$(ff_major)" = 5 ]; then
+    ff -i clip.mp4 -c copy -metadata:s:v:0 rotate=90 "my phone clip.mp4"
+else
+    ff -display_rotation 90 -i clip.mp4 -c copy "my phone clip.mp4"
+fi
 ff -filter_complex "testsrc2=s=640x200:d=0.04" -frames:v 1 "wide image.png"
 rm -rf demo
 timeout 300 "$TOP/tools/demo" "$BUILD" "my phone clip.mp4" "wide image.png" > demo3.log 2>&1

@@ -38,10 +38,13 @@ expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite
 # named values are AVOption constants: the error names the option and the
 # value (in words that differ between FFmpeg versions: 9.0 says 'Unable to
 # parse "timing" option value "fast"', 7.1 leaves the name to the graph's
-# 'Error applying option'), `-h filter=` lists the allowed ones
+# 'Error applying option', 5.1 says 'Error setting option timing to value
+# fast.'), `-h filter=` lists the allowed ones
+major=$(ff_major)
 for bad in timing=fast easing=cubic angle=quarter transition=wipe; do
-    expect_error "unknown ${bad%%=*}: the option is named" \
-        "Error applying option '${bad%%=*}' to filter 'polaroverture'" "${G}polaroverture=$bad"
+    named="Error applying option '${bad%%=*}' to filter 'polaroverture'"
+    [ "$major" != 5 ] || named="Error setting option ${bad%%=*} to value ${bad#*=}."
+    expect_error "unknown ${bad%%=*}: the option is named" "$named" "${G}polaroverture=$bad"
     expect_error "unknown ${bad%%=*}: AVOption cannot parse the value" \
         "Unable to parse" "${G}polaroverture=$bad"
     expect_error "unknown ${bad%%=*}: the value is shown" \

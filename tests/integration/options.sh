@@ -3,7 +3,8 @@
 . "$TOP/tests/integration/lib.sh"
 
 N=14400
-SRC="color=c=black:s=160x90:r=25:d=1,format=gray[a];color=c=white:s=160x90:r=25:d=1,format=gray[b];[a][b]"
+# lut: black and white are 16 and 235 in the gray of FFmpeg 5.1's color source
+SRC="color=c=black:s=160x90:r=25:d=1,format=gray,lut=c0=0[a];color=c=white:s=160x90:r=25:d=1,format=gray,lut=c0=255[b];[a][b]"
 render() { ff -filter_complex "${SRC}polaroverture=duration=0.4:$1" -frames:v 11 -f rawvideo "$WORK/$2.gray"; }
 counts() { rawstat count "$WORK/$1.gray" $N 0 255; }
 # the number of B samples of frame K (0-based)

@@ -55,7 +55,12 @@ check "duration 0: an error naming it" sh -c 'echo "$0" | grep -q -- "--duration
 
 # a rotated phone clip first (a display matrix on a 320x240 clip), paths with
 # spaces, a transparent PNG on a chosen background, stills mixed with clips
-ff -display_rotation 90 -i c1.mp4 -c copy "phone clip.mp4"
+# (FFmpeg 5.1 has no -display_rotation: the mov muxer's rotate tag)
+if [ "$(ff_major)" = 5 ]; then
+    ff -i c1.mp4 -c copy -metadata:s:v:0 rotate=90 "phone clip.mp4"
+else
+    ff -display_rotation 90 -i c1.mp4 -c copy "phone clip.mp4"
+fi
 ff -filter_complex "color=c=red@0.0:s=240x320:d=0.04,format=rgba,drawbox=x=80:y=120:w=80:h=80:c=blue@1:t=fill:replace=1" \
     -frames:v 1 "see through.png"
 $show --hold 1 --duration 0.5 --background white "phone clip.mp4" "see through.png" c2.mp4 -o "mixed show.mp4" 2>mixed.log

@@ -65,8 +65,8 @@ check "graph rebuilt before the transition: warned about" has "$WORK/rebuild-mai
 ffl "$WORK/noreinit.log" -f lavfi -i "testsrc2=s=160x90:r=25:d=8" -reinit_filter 0 -framerate 25 -i "$WORK/png/%04d.png" \
     -filter_complex "[0:v]format=yuv420p[a];[1:v]scale=160:90,format=yuv420p[b];[a][b]polaroverture=offset=1:duration=1" \
     -f framecrc "$WORK/noreinit.crc"
-check_eq "-reinit_filter 0 and scale: 25 main, 25 blended, 125 second frames, no warning" \
-    "$?:$(grep -c '^0,' "$WORK/noreinit.crc"):$(grep -c polaroverture "$WORK/noreinit.log")" "0:175:0"
+check_eq "-reinit_filter 0 and scale: 25 main, 25 blended, 125 second frames, no restart warning" \
+    "$?:$(grep -c '^0,' "$WORK/noreinit.crc"):$(grep -c 'polaroverture.*timeline starts over' "$WORK/noreinit.log")" "0:175:0"
 
 # --- timestamps beyond what the output time base can hold (1/1000000000,
 # the inputs' own)

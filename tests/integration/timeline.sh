@@ -107,7 +107,13 @@ check "differing sample aspect ratio: a warning" sh -c 'echo "$0" | grep -q "The
 out=$("$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
       "$MAIN:d=1[a];$SECOND:d=1,scale=w='if(gte(t,0.2),32,64)':h=48:eval=frame[b];[a][b]polaroverture=duration=0.5" -f null - 2>&1)
 rc=$?
-check "mid-stream size change: a clean failure (exit status $rc)" failed_cleanly $rc
+if [ "$(ff_major)" = 5 ]; then
+    # FFmpeg 5.1's ffmpeg reports a filter's error and ends with status 0
+    check "mid-stream size change: ffmpeg reports the filter's error" \
+        sh -c 'echo "$0" | grep -q "Error while filtering: Invalid argument"' "$out"
+else
+    check "mid-stream size change: a clean failure (exit status $rc)" failed_cleanly $rc
+fi
 check "mid-stream size change: the error says so" sh -c 'echo "$0" | grep -q "The second input changed size from 64x48 to 32x48 mid-stream"' "$out"
 
 # pairing: each blended frame takes the second input's frame at the same
