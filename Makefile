@@ -134,8 +134,8 @@ FORCE:
 
 # --- tests ---
 
-check: ffmpeg
-	@tests/run-tests $(BUILDDIR) unit fate integration
+check: ffmpeg $(if $(filter yes,$(SYSTEM_TESTS)),system)
+	@tests/run-tests $(BUILDDIR) unit fate integration $(if $(filter yes,$(SYSTEM_TESTS)),system)
 
 check-unit check-fate check-integration: ffmpeg
 	@tests/run-tests $(BUILDDIR) $(@:check-%=%)
@@ -189,6 +189,10 @@ help:
 	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
 	@echo "make check-valgrind  a subset under valgrind"
 	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"
+	@echo "make system         a drop-in libavfilter for the installed FFmpeg ($(SYSTEM_BUILDDIR)/lib)"
+	@echo "                     and wrappers that run the system's programs with it ($(SYSTEM_BUILDDIR)/bin)"
+	@echo "make install-system  that library in $(SYSTEM_LIBDIR), wrappers $(PREFIX)/bin/polaroverture-ffmpeg, ..."
+	@echo "make uninstall-system  remove exactly what install-system installed"
 	@echo "make demo [A=file B=file]  render demo/polaroverture.{mp4,gif} and demo/paper-frames.png"
 	@echo "make gallery         the README's pictures (doc/images), from built-in sources"
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
@@ -197,6 +201,23 @@ help:
 	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
 	@echo "make check-upstream  that patch applied to a pristine FFmpeg $(FFMPEG_VERSION), built and tested, patcheck"
 	@echo "make clean           remove $(BUILDDIR) and demo/ (make distclean: config.mak too)"
+
+# --- the system's FFmpeg: a drop-in libavfilter with polaroverture ---
+
+.PHONY: system install-system uninstall-system
+SYSTEM_BUILDDIR := build/system
+SYSTEM_LIBDIR    = $(PREFIX)/lib/polaroverture
+# the system tests run where make system can: on a Debian-based system
+SYSTEM_TESTS ?= $(if $(shell command -v dpkg-query 2>/dev/null),yes,no)
+
+system:
+	@tools/system-ffmpeg build $(SYSTEM_BUILDDIR)
+
+install-system: system
+	@DESTDIR="$(DESTDIR)" tools/system-ffmpeg install $(SYSTEM_BUILDDIR) $(SYSTEM_LIBDIR) $(PREFIX)/bin polaroverture-
+
+uninstall-system:
+	@DESTDIR="$(DESTDIR)" tools/system-ffmpeg uninstall $(SYSTEM_LIBDIR) $(PREFIX)/bin polaroverture-
 
 # --- benchmarks (not tests: they print a table and assert nothing) ---
 
