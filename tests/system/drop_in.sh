@@ -16,6 +16,14 @@ check_eq "ffmpeg -filters: the drop-in adds polaroverture and polarmask, nothing
     "polaroverture polarmask 0"
 check_eq "ffmpeg -filters: as many filters as the system's plus 2" \
     "$(grep -c -- '->' dropin.filters)" "$(($(grep -c -- '->' system.filters) + 2))"
+# the library itself: same soname, same exported symbols and versions
+syslib=$(sed -n 's/^library //p' "$SYSTEM/system.txt")
+exports() { objdump -T "$1" | awk '$2 == "g" && $(NF - 1) ~ /^LIBAV/ { print $(NF - 1), $NF }' | sort; }
+soname() { objdump -p "$1" | awk '$1 == "SONAME" { print $2 }'; }
+check_eq "the drop-in has the system library's soname" \
+    "$(soname "$SYSTEM"/lib/libavfilter.so.*)" "$(soname "$syslib")"
+check "the drop-in exports the system library's $(exports "$syslib" | wc -l) symbols, with their versions" \
+    test -n "$(exports "$syslib")" -a "$(exports "$SYSTEM"/lib/libavfilter.so.*)" = "$(exports "$syslib")"
 "$sysbin/ffmpeg" -hide_banner -version >version.txt 2>&1
 check_eq "the wrapper runs the system's ffmpeg (its version), no library configuration mismatch" \
     "$(grep -c 'mismatch' version.txt):$(head -n 1 version.txt | awk '{ print $2, $3 }' | grep -c "version $(sed -n 's/^package libavfilter[-a-z]*[0-9]* [0-9]*://p' "$SYSTEM/system.txt" | head -n 1)")" "0:1"
