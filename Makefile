@@ -134,6 +134,9 @@ FORCE:
 
 # --- tests ---
 
+# the system tests (make system) run where it can: on a Debian-based system;
+# set before the rule, whose prerequisites are expanded where it stands
+SYSTEM_TESTS ?= $(if $(shell command -v dpkg-query 2>/dev/null),yes,no)
 check: ffmpeg $(if $(filter yes,$(SYSTEM_TESTS)),system)
 	@tests/run-tests $(BUILDDIR) unit fate integration $(if $(filter yes,$(SYSTEM_TESTS)),system)
 
@@ -207,8 +210,6 @@ help:
 .PHONY: system install-system uninstall-system
 SYSTEM_BUILDDIR := build/system
 SYSTEM_LIBDIR    = $(PREFIX)/lib/polaroverture
-# the system tests run where make system can: on a Debian-based system
-SYSTEM_TESTS ?= $(if $(shell command -v dpkg-query 2>/dev/null),yes,no)
 
 system:
 	@tools/system-ffmpeg build $(SYSTEM_BUILDDIR)
