@@ -22,7 +22,6 @@
 #ifndef AVFILTER_POLAROVERTURE_COMPAT_H
 #define AVFILTER_POLAROVERTURE_COMPAT_H
 
-#include "libavutil/frame.h"
 #include "libavutil/version.h"
 
 #include "version.h"
