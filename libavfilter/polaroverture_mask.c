@@ -144,13 +144,13 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
     }
 }
 
-/* a table over one turn at position u in [0, PO_CURVE_STEPS] */
-static inline double table_lookup(const float *table, double u)
+/* a table of size entries over one turn at position u in [0, size] */
+static inline double table_lookup(const float *table, int size, double u)
 {
     int i = (int)u;
     double frac, v0, v1;
 
-    i = av_clip(i, 0, PO_CURVE_STEPS - 1);
+    i = av_clip(i, 0, size - 1);
     frac = u - i;
     v0 = table[i];
     v1 = table[i + 1];
@@ -159,6 +159,26 @@ static inline double table_lookup(const float *table, double u)
     if (!isfinite(v0) || !isfinite(v1))
         return frac < 0.5 ? v0 : v1;
     return v0 + (v1 - v0) * frac;
+}
+
+static void spin_reach_c(float *reach, const float *theta,
+                         const POSpinSteps *s)
+{
+    for (int k = 0; k < 4; k++) {
+        double best = 0;
+
+        reach[k] = 0;
+        for (int n = 1; n <= s->steps; n++) {
+            double p = (double)n / s->steps, u = s->u0[k] - n * s->turn, f;
+            /* one turn back into the table, without the libm floor */
+            int turns = (int)(u * (1.0 / s->size));
+            turns -= u < turns * (double)s->size;
+            f = table_lookup(theta, s->size, u - turns * (double)s->size);
+            if (p * f > best)   /* false for NaN */
+                best = p * f;
+            reach[4 * n + k] = best;
+        }
+    }
 }
 
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
@@ -170,42 +190,24 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
     return sm->reveal ? 0 : AVERROR(ENOMEM);
 }
 
-/* the reveal times of direction i at the columns of a map reaching rho_max,
- * into out[j] for j <= PO_SPIN_RHOS + 1 */
-static void spin_direction(float *out, const POCurve *curve, double spin,
-                           double rho_max, int i)
+/* the reveal times of a direction at the columns of a map reaching rho_max,
+ * into out[j] for j <= PO_SPIN_RHOS + 1, from the direction's reach[4 n] */
+static void spin_invert(float *out, const float *reach, double rho_max)
 {
-    /* theta table positions: one turn is PO_CURVE_STEPS */
-    const double per_radian = PO_CURVE_STEPS / (2 * M_PI);
-    const double turn = spin * per_radian / PO_SPIN_STEPS;
     const double rho_step = rho_max / PO_SPIN_RHOS;
-    double u0 = (diamond_theta(4.0 * i / PO_SPIN_THETAS) + M_PI) * per_radian;
-    double best = 0;
-    float reach[PO_SPIN_STEPS + 1];
     int j = 1;
 
-    /* how far the turning curve has reached in this direction by step n */
-    reach[0] = 0;
-    for (int n = 1; n <= PO_SPIN_STEPS; n++) {
-        double p = (double)n / PO_SPIN_STEPS, u = u0 - n * turn, f;
-        /* one turn back into the table, without the libm floor */
-        int turns = (int)(u * (1.0 / PO_CURVE_STEPS));
-        turns -= u < turns * (double)PO_CURVE_STEPS;
-        f = table_lookup(curve->theta, u - turns * (double)PO_CURVE_STEPS);
-        if (p * f > best)   /* false for NaN */
-            best = p * f;
-        reach[n] = best;
-    }
-    /* inverted: each step gives the reveal times of the columns whose rho
-     * it reaches first, interpolated along the step */
+    /* each step gives the reveal times of the columns whose rho it reaches
+     * first, interpolated along the step */
     out[0] = 0;
     for (int n = 1; n <= PO_SPIN_STEPS && j <= PO_SPIN_RHOS; n++) {
+        float r0 = reach[4 * (n - 1)], r1 = reach[4 * n];
         double inv_rise;
-        if (!(reach[n] >= j * rho_step))
+        if (!(r1 >= j * rho_step))
             continue;
-        inv_rise = 1.0 / (reach[n] - reach[n - 1]);
-        for (; j <= PO_SPIN_RHOS && j * rho_step <= reach[n]; j++)
-            out[j] = (n - 1 + (j * rho_step - reach[n - 1]) * inv_rise) /
+        inv_rise = 1.0 / (r1 - r0);   /* the rise in float */
+        for (; j <= PO_SPIN_RHOS && j * rho_step <= r1; j++)
+            out[j] = (n - 1 + (j * rho_step - r0) * inv_rise) /
                      PO_SPIN_STEPS;
     }
     for (; j <= PO_SPIN_RHOS; j++)
@@ -214,11 +216,29 @@ static void spin_direction(float *out, const POCurve *curve, double spin,
 }
 
 void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
-                                double spin, int i0, int i1)
+                                const POMaskDSPContext *dsp, double spin,
+                                int i0, int i1)
 {
-    for (int i = i0; i < i1; i++)
-        spin_direction(sm->reveal + (size_t)i * PO_SPIN_STRIDE, curve, spin,
-                       sm->rho_max, i);
+    /* theta table positions: one turn is PO_CURVE_STEPS */
+    const double per_radian = PO_CURVE_STEPS / (2 * M_PI);
+    POSpinSteps steps = {
+        .turn  = spin * per_radian / PO_SPIN_STEPS,
+        .steps = PO_SPIN_STEPS,
+        .size  = PO_CURVE_STEPS,
+    };
+    float reach[4 * (PO_SPIN_STEPS + 1)];
+
+    /* how far the turning curve has reached by each step, four directions
+     * at a time (the last ones of a slice repeated) */
+    for (int i = i0; i < i1; i += 4) {
+        for (int k = 0; k < 4; k++)
+            steps.u0[k] = (diamond_theta(4.0 * FFMIN(i + k, i1 - 1) /
+                                         PO_SPIN_THETAS) + M_PI) * per_radian;
+        dsp->spin_reach(reach, curve->theta, &steps);
+        for (int k = 0; k < FFMIN(4, i1 - i); k++)
+            spin_invert(sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE,
+                        reach + k, sm->rho_max);
+    }
 }
 
 void ff_polaroverture_spin_wrap(POSpinMap *sm)
@@ -422,6 +442,7 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
     dsp->codes_spin_linear = codes_spin_linear_c;
     dsp->codes_spin_spread = codes_spin_spread_c;
     dsp->tile_range        = tile_range_c;
+    dsp->spin_reach        = spin_reach_c;
 
 #if ARCH_X86 && HAVE_X86ASM
     ff_polaroverture_mask_dsp_init_x86(dsp);

@@ -271,6 +271,17 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
                         : PO_CODE_NEVER;
 }
 
+/**
+ * A turning curve's steps in four directions at once.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 47.
+ */
+typedef struct POSpinSteps {
+    double u0[4];       ///< theta table positions of the directions at p = 0
+    double turn;        ///< table positions the curve turns a step
+    int steps;          ///< PO_SPIN_STEPS, a power of two
+    int size;           ///< PO_CURVE_STEPS, the table's turn, a power of two
+} POSpinSteps;
+
 typedef struct POMaskDSPContext {
     /**
      * codes[x] = ff_polaroverture_code_linear(T of sample x) for x in
@@ -295,6 +306,13 @@ typedef struct POMaskDSPContext {
      */
     void (*tile_range)(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
                        ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles);
+    /**
+     * reach[4 n + k] for n in [0, s->steps]: the running maximum over
+     * m <= n of m / steps |f(u0[k] - m turn)| (in double, then as float),
+     * |f| interpolated from the theta table, where a NaN does not count
+     */
+    void (*spin_reach)(float *reach, const float *theta,
+                       const POSpinSteps *s);
 } POMaskDSPContext;
 
 /** The C kernels, or the CPU's SIMD ones. */
@@ -360,7 +378,8 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
  */
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);
 void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
-                                double spin, int i0, int i1);
+                                const POMaskDSPContext *dsp, double spin,
+                                int i0, int i1);
 void ff_polaroverture_spin_wrap(POSpinMap *sm);
 
 void ff_polaroverture_spin_free(POSpinMap *sm);

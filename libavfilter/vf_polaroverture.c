@@ -352,17 +352,19 @@ typedef struct MaskJob {
 typedef struct SpinJob {
     POSpinMap *map;
     const POCurve *curve;
+    const POMaskDSPContext *dsp;
     double spin;
 } SpinJob;
 
 static int spin_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const SpinJob *job = arg;
+    /* slices of whole groups of the four directions done at once */
+    const int groups = PO_SPIN_THETAS / 4;
 
-    ff_polaroverture_spin_rows(job->map, job->curve, job->spin,
-                               ff_slice_pos(PO_SPIN_THETAS, jobnr, nb_jobs),
-                               ff_slice_pos(PO_SPIN_THETAS, jobnr + 1,
-                                            nb_jobs));
+    ff_polaroverture_spin_rows(job->map, job->curve, job->dsp, job->spin,
+                               4 * ff_slice_pos(groups, jobnr, nb_jobs),
+                               4 * ff_slice_pos(groups, jobnr + 1, nb_jobs));
     return 0;
 }
 
@@ -490,7 +492,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         /* the farthest sample, chroma included, is within a pixel of the
          * frame */
         double far = 0;
-        SpinJob job = { &spin, s->curve_tab, s->spin };
+        SpinJob job = { &spin, s->curve_tab, &s->mask_dsp, s->spin };
 
         for (int c = 0; c < 4; c++)
             far = FFMAX(far, hypot((c & 1 ? w : -1) - pp.x0,

@@ -40,6 +40,8 @@ ps_8:     times 8 dd 8.0
 ps_inf:   times 8 dd 0x7f800000
 ps_code_one:      times 8 dd 32760.0   ; PO_CODE_ONE
 ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
+pdbl_0_5: times 4 dq 0.5
+pdbl_1:   times 4 dq 1.0
 
 SECTION .text
 
@@ -536,6 +538,88 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
     dec       tilesq
     jnz .tile
 .end:
+    RET
+
+; reach[4 n + k] for n in [0, steps]: the running maximum of
+; n / steps * |f(u0[k] - n turn)|, four directions a vector, in double as
+; spin_reach_c() in polaroverture_mask.c computes it (steps and the table
+; size are powers of two: multiplying by their reciprocals is exact)
+; m8 = u0, m9 = turn, m10 = 1 / steps, m11 = size, m12 = 1 / size,
+; xm13 = size - 1, m14 = n, m15 = the running maximum
+INIT_YMM avx2
+cglobal polaroverture_spin_reach, 3, 5, 16, reach, theta, steps, n, last
+    movu          m8, [stepsq]
+    vbroadcastsd  m9, [stepsq + 32]
+    mov           nd, [stepsq + 40]
+    mov        lastd, [stepsq + 44]
+    movd         xm0, nd
+    vcvtdq2pd    xm0, xm0
+    movsd        xm1, [pdbl_1]
+    divsd        xm1, xm0
+    vbroadcastsd m10, xm1
+    movd         xm0, lastd
+    vcvtdq2pd    xm0, xm0
+    vbroadcastsd m11, xm0
+    movsd        xm1, [pdbl_1]
+    divsd        xm1, xm0
+    vbroadcastsd m12, xm1
+    dec        lastd
+    movd        xm13, lastd
+    vpbroadcastd xm13, xm13
+    mov        lastd, nd                ; steps
+    mova         m14, [pdbl_1]
+    pxor         m15, m15
+    movu     [reachq], xm15
+    mov           nq, 1
+.loop:
+    mulpd         m0, m14, m9
+    subpd         m0, m8, m0            ; u = u0 - n turn
+    ; one turn back into the table: u - floor(u / size) size
+    mulpd         m1, m0, m12
+    vcvttpd2dq   xm1, m1
+    vcvtdq2pd     m1, xm1               ; turns, truncated
+    mulpd         m2, m1, m11
+    vcmppd        m2, m0, m2, 1         ; u < turns size: one turn fewer
+    andpd         m2, [pdbl_1]
+    subpd         m1, m2
+    mulpd         m1, m11
+    subpd         m0, m1                ; u within [0, size]
+    vcvttpd2dq   xm1, m0
+    pxor         xm2, xm2
+    pmaxsd       xm1, xm2
+    pminsd       xm1, xm13              ; i
+    vcvtdq2pd     m2, xm1
+    subpd         m0, m2                ; frac
+    ; theta[i] and theta[i + 1] of each direction, as one double
+    pcmpeqd       m3, m3
+    vgatherdpd    m4, [thetaq + xm1*4], m3
+    vextracti128 xm5, m4, 1
+    shufps       xm6, xm4, xm5, q2020
+    shufps       xm5, xm4, xm5, q3131
+    vcvtps2pd     m6, xm6               ; v0
+    vcvtps2pd     m5, xm5               ; v1
+    ; the lerp of ff_polaroverture_lerp(), in double
+    subpd         m7, m5, m6
+    mulpd         m7, m0
+    addpd         m7, m6                ; v0 + (v1 - v0) frac
+    vcmppd        m2, m0, [pdbl_0_5], 1 ; frac < 0.5
+    vblendvpd     m2, m5, m6, m2        ; the nearest
+    subpd         m6, m6
+    subpd         m5, m5
+    vcmppd        m6, m6, m5, 7         ; both finite
+    vblendvpd     m7, m2, m7, m6        ; |f|
+    mulpd         m1, m14, m10          ; p
+    mulpd         m7, m1
+    ; the larger, or the maximum so far where p |f| is NaN: vmaxpd, as
+    ; x86inc's maxpd may swap the operands (it counts as commutative)
+    vmaxpd       m15, m7, m15
+    vcvtpd2ps    xm7, m15
+    add       reachq, 16
+    movu     [reachq], xm7
+    addpd        m14, [pdbl_1]
+    inc           nq
+    cmp           nq, lastq
+    jle .loop
     RET
 
 %endif ; ARCH_X86_64

@@ -96,6 +96,9 @@ void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,
                                       ptrdiff_t rows, ptrdiff_t tiles);
 
+void ff_polaroverture_spin_reach_avx2(float *reach, const float *theta,
+                                      const POSpinSteps *s);
+
 av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
 {
 #if ARCH_X86_64
@@ -107,6 +110,7 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->codes_spin_linear = ff_polaroverture_codes_spin_linear_avx2;
         dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx2;
         dsp->tile_range        = ff_polaroverture_tile_range_avx2;
+        dsp->spin_reach        = ff_polaroverture_spin_reach_avx2;
     }
 #endif
 }

@@ -271,9 +271,44 @@ static void check_thresholds(void)
     }
 }
 
+/* the reach of a curve turning by random amounts, theta tables with zeros,
+ * poles and NaN, directions anywhere in the turn */
+static void check_spin_reach(void)
+{
+    static float theta[PO_CURVE_STEPS + 2];
+    enum { REACH = 4 * (PO_SPIN_STEPS + 1) + 4 };
+    LOCAL_ALIGNED_32(float, reach_ref, [REACH]);
+    LOCAL_ALIGNED_32(float, reach_new, [REACH]);
+    POMaskDSPContext dsp;
+    POSpinSteps steps = { .steps = PO_SPIN_STEPS, .size = PO_CURVE_STEPS };
+
+    ff_polaroverture_mask_dsp_init(&dsp);
+    randomize_curve(theta);
+    if (!check_func(dsp.spin_reach, "polaroverture_spin_reach"))
+        return;
+    declare_func(void, float *reach, const float *theta, const POSpinSteps *s);
+    for (int i = 0; i < 16; i++) {
+        /* no turn, a little, up to the option's 1000 radians either way */
+        double spin = i ? ((int)(rnd() % 2000001) - 1000000) / 1000.0 : 0;
+
+        steps.turn = spin * (PO_CURVE_STEPS / (2 * M_PI)) / PO_SPIN_STEPS;
+        for (int k = 0; k < 4; k++)
+            steps.u0[k] = (rnd() % (1u << 30)) / (double)(1u << 30) *
+                          PO_CURVE_STEPS;
+        memset(reach_ref, 0x5A, REACH * sizeof(*reach_ref));
+        memset(reach_new, 0x5A, REACH * sizeof(*reach_new));
+        call_ref(reach_ref, theta, &steps);
+        call_new(reach_new, theta, &steps);
+        if (memcmp(reach_ref, reach_new, REACH * sizeof(*reach_ref)))
+            fail();
+    }
+    bench_new(reach_new, theta, &steps);
+}
+
 void checkasm_check_vf_polaroverture(void)
 {
     check_thresholds();
+    check_spin_reach();
     report("polaroverture_codes");
 
     check_polaroverture(8);

@@ -329,7 +329,7 @@ static int spin_map(POSpinMap *sm, const POCurve *curve, double spin,
 
     if (ret < 0)
         return ret;
-    ff_polaroverture_spin_rows(sm, curve, spin, 0, PO_SPIN_THETAS);
+    ff_polaroverture_spin_rows(sm, curve, &dsp, spin, 0, PO_SPIN_THETAS);
     ff_polaroverture_spin_wrap(sm);
     return 0;
 }
