@@ -411,7 +411,7 @@ BLEND_RAMP 16
 cglobal polaroverture_codes_%2, 5, 7, 16, codes, table, row, start, end, x, t0
     ROW_CONSTANTS 24                    ; 1 / R
 %else
-cglobal polaroverture_codes_spin_%2, 5, 7, 16, 2 * mmsize, codes, table, row, \
+cglobal polaroverture_codes_spin_%2, 5, 7, 16, 3 * mmsize, codes, table, row, \
                                                            start, end, x, t0
     ROW_CONSTANTS 36                    ; rho_scale
     vpbroadcastd  m1, [rowq + 44]
@@ -442,13 +442,52 @@ cglobal polaroverture_codes_spin_%2, 5, 7, 16, 2 * mmsize, codes, table, row, \
     cvtdq2ps      m6, m5
     subps         m0, m6                ; frac of r
     paddd         m4, m5
-    GATHER_PAIR    2, 1, 6, 4, 5
-    LERP           5, 2, 0, 1, 6        ; this direction's reveal time
+    movu [rsp + 2 * mmsize], m3         ; frac of the direction
+    vpermq        m5, m4, q3120         ; as GATHER_PAIR, for both directions
     paddd         m4, [rsp]
-    GATHER_PAIR    2, 1, 6, 4, 4
-    LERP           4, 2, 0, 1, 6        ; the next direction's
-    LERP           5, 4, 3, 1, 2
-    mova          m0, m5                ; T, the reveal time
+    vpermq        m4, m4, q3120         ; the next direction
+    pcmpeqd       m6, m6
+    vgatherdpd    m1, [tableq + xm5*4], m6
+    vextracti128 xm5, m5, 1
+    pcmpeqd       m6, m6
+    vgatherdpd    m2, [tableq + xm5*4], m6
+    pcmpeqd       m6, m6
+    vgatherdpd    m5, [tableq + xm4*4], m6
+    vextracti128 xm4, m4, 1
+    pcmpeqd       m6, m6
+    vgatherdpd    m3, [tableq + xm4*4], m6
+    shufps        m6, m1, m2, q2020     ; this direction, column and next
+    shufps        m1, m1, m2, q3131
+    shufps        m2, m5, m3, q2020     ; the next direction's
+    shufps        m5, m5, m3, q3131
+    ; where all four are finite (most vectors: never is the map's tail),
+    ; the lerps are plain: their sum is then finite, but not otherwise
+    addps         m3, m6, m1
+    addps         m3, m2
+    addps         m3, m5
+    andps         m3, [pd_abs]
+    vcmpps        m3, m3, [ps_inf], 1
+    vmovmskps    t0d, m3
+    cmp          t0d, 0xff
+    jne .nonfinite
+    subps         m1, m6
+    mulps         m1, m0
+    addps         m6, m1                ; v0 + (v1 - v0) frac, as in LERP
+    subps         m5, m2
+    mulps         m5, m0
+    addps         m2, m5
+    movu          m3, [rsp + 2 * mmsize]
+    subps         m2, m6
+    mulps         m2, m3
+    addps         m6, m2
+    jmp .reveal
+.nonfinite:
+    LERP           6, 1, 0, 3, 4        ; this direction's reveal time
+    LERP           2, 5, 0, 3, 4        ; the next direction's
+    movu          m3, [rsp + 2 * mmsize]
+    LERP           6, 2, 3, 1, 4
+.reveal:
+    mova          m0, m6                ; T, the reveal time
     pcmpeqd       m2, m2
 %endif
     ; the code of T, PO_CODE_NEVER where m2 or the range test is false
