@@ -190,25 +190,28 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
     return sm->reveal ? 0 : AVERROR(ENOMEM);
 }
 
-/* the reveal times of a direction at the columns of a map reaching rho_max,
+/* the reveal times of a direction at the map's columns, r / R = col[j],
  * into out[j] for j <= PO_SPIN_RHOS + 1, from the direction's reach[4 n] */
-static void spin_invert(float *out, const float *reach, double rho_max)
+static void spin_invert(float *out, const float *reach, const double *col)
 {
-    const double rho_step = rho_max / PO_SPIN_RHOS;
     int j = 1;
 
     /* each step gives the reveal times of the columns whose rho it reaches
-     * first, interpolated along the step */
+     * first, interpolated along the step; col[PO_SPIN_RHOS + 1] is NaN,
+     * which no step reaches */
     out[0] = 0;
-    for (int n = 1; n <= PO_SPIN_STEPS && j <= PO_SPIN_RHOS; n++) {
+    for (int n = 1; n <= PO_SPIN_STEPS; n++) {
         float r0 = reach[4 * (n - 1)], r1 = reach[4 * n];
         double inv_rise;
-        if (!(r1 >= j * rho_step))
+        if (!(col[j] <= r1))
             continue;
         inv_rise = 1.0 / (r1 - r0);   /* the rise in float */
-        for (; j <= PO_SPIN_RHOS && j * rho_step <= r1; j++)
-            out[j] = (n - 1 + (j * rho_step - r0) * inv_rise) /
-                     PO_SPIN_STEPS;
+        do {
+            out[j] = (n - 1 + (col[j] - r0) * inv_rise) / PO_SPIN_STEPS;
+            j++;
+        } while (col[j] <= r1);
+        if (j > PO_SPIN_RHOS)
+            break;
     }
     for (; j <= PO_SPIN_RHOS; j++)
         out[j] = INFINITY;
@@ -226,8 +229,13 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
         .steps = PO_SPIN_STEPS,
         .size  = PO_CURVE_STEPS,
     };
+    const double rho_step = sm->rho_max / PO_SPIN_RHOS;
     float reach[4 * (PO_SPIN_STEPS + 1)];
+    double col[PO_SPIN_RHOS + 2];
 
+    for (int j = 0; j <= PO_SPIN_RHOS; j++)
+        col[j] = j * rho_step;
+    col[PO_SPIN_RHOS + 1] = NAN;
     /* how far the turning curve has reached by each step, four directions
      * at a time (the last ones of a slice repeated) */
     for (int i = i0; i < i1; i += 4) {
@@ -237,7 +245,7 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
         dsp->spin_reach(reach, curve->theta, &steps);
         for (int k = 0; k < FFMIN(4, i1 - i); k++)
             spin_invert(sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE,
-                        reach + k, sm->rho_max);
+                        reach + k, col);
     }
 }
 
