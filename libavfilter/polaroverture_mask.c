@@ -164,20 +164,25 @@ static inline double table_lookup(const float *table, int size, double u)
 static void spin_reach_c(float *reach, const float *theta,
                          const POSpinSteps *s)
 {
-    for (int k = 0; k < 4; k++) {
-        double best = 0;
+    double best[4] = { 0 };
 
+    for (int k = 0; k < 4; k++)
         reach[k] = 0;
-        for (int n = 1; n <= s->steps; n++) {
+    for (int n = 1; n <= s->steps; n++) {
+        int done = 0;
+        for (int k = 0; k < 4; k++) {
             double p = (double)n / s->steps, u = s->u0[k] - n * s->turn, f;
             /* one turn back into the table, without the libm floor */
             int turns = (int)(u * (1.0 / s->size));
             turns -= u < turns * (double)s->size;
             f = table_lookup(theta, s->size, u - turns * (double)s->size);
-            if (p * f > best)   /* false for NaN */
-                best = p * f;
-            reach[4 * n + k] = best;
+            if (p * f > best[k])    /* false for NaN */
+                best[k] = p * f;
+            reach[4 * n + k] = best[k];
+            done += reach[4 * n + k] >= s->enough;
         }
+        if (done == 4)
+            break;
     }
 }
 
@@ -236,6 +241,8 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
     for (int j = 0; j <= PO_SPIN_RHOS; j++)
         col[j] = j * rho_step;
     col[PO_SPIN_RHOS + 1] = NAN;
+    /* a direction that reaches the last column needs no further step */
+    steps.enough = col[PO_SPIN_RHOS];
     /* how far the turning curve has reached by each step, four directions
      * at a time (the last ones of a slice repeated) */
     for (int i = i0; i < i1; i += 4) {

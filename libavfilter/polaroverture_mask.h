@@ -273,13 +273,14 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
 
 /**
  * A turning curve's steps in four directions at once.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 47.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 55.
  */
 typedef struct POSpinSteps {
     double u0[4];       ///< theta table positions of the directions at p = 0
     double turn;        ///< table positions the curve turns a step
     int steps;          ///< PO_SPIN_STEPS, a power of two
     int size;           ///< PO_CURVE_STEPS, the table's turn, a power of two
+    double enough;      ///< the reach after which further steps are not read
 } POSpinSteps;
 
 typedef struct POMaskDSPContext {
@@ -309,7 +310,8 @@ typedef struct POMaskDSPContext {
     /**
      * reach[4 n + k] for n in [0, s->steps]: the running maximum over
      * m <= n of m / steps |f(u0[k] - m turn)| (in double, then as float),
-     * |f| interpolated from the theta table, where a NaN does not count
+     * |f| interpolated from the theta table, where a NaN does not count;
+     * written up to the first n at which all four floats are >= enough
      */
     void (*spin_reach)(float *reach, const float *theta,
                        const POSpinSteps *s);

@@ -582,11 +582,12 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
 ; reach[4 n + k] for n in [0, steps]: the running maximum of
 ; n / steps * |f(u0[k] - n turn)|, four directions a vector, in double as
 ; spin_reach_c() in polaroverture_mask.c computes it (steps and the table
-; size are powers of two: multiplying by their reciprocals is exact)
+; size are powers of two: multiplying by their reciprocals is exact), up to
+; the first n at which all four have reached enough as floats
 ; m8 = u0, m9 = turn, m10 = 1 / steps, m11 = size, m12 = 1 / size,
 ; xm13 = size - 1, m14 = n, m15 = the running maximum
 INIT_YMM avx2
-cglobal polaroverture_spin_reach, 3, 5, 16, reach, theta, steps, n, last
+cglobal polaroverture_spin_reach, 3, 6, 16, reach, theta, steps, n, last, done
     movu          m8, [stepsq]
     vbroadcastsd  m9, [stepsq + 32]
     mov           nd, [stepsq + 40]
@@ -655,10 +656,17 @@ cglobal polaroverture_spin_reach, 3, 5, 16, reach, theta, steps, n, last
     vcvtpd2ps    xm7, m15
     add       reachq, 16
     movu     [reachq], xm7
+    vcvtps2pd     m7, xm7
+    vbroadcastsd  m1, [stepsq + 48]
+    vcmppd        m7, m7, m1, 13        ; >= enough
+    vmovmskpd  doned, m7
+    cmp        doned, 15
+    je .end
     addpd        m14, [pdbl_1]
     inc           nq
     cmp           nq, lastq
     jle .loop
+.end:
     RET
 
 %endif ; ARCH_X86_64

@@ -272,7 +272,7 @@ static void check_thresholds(void)
 }
 
 /* the reach of a curve turning by random amounts, theta tables with zeros,
- * poles and NaN, directions anywhere in the turn */
+ * poles and NaN, directions anywhere in the turn, stopping early or not */
 static void check_spin_reach(void)
 {
     static float theta[PO_CURVE_STEPS + 2];
@@ -295,6 +295,8 @@ static void check_spin_reach(void)
         for (int k = 0; k < 4; k++)
             steps.u0[k] = (rnd() % (1u << 30)) / (double)(1u << 30) *
                           PO_CURVE_STEPS;
+        /* all steps, or up to where the four have reached a random reach */
+        steps.enough = i & 1 ? INFINITY : (rnd() % 4096) / 2048.0;
         memset(reach_ref, 0x5A, REACH * sizeof(*reach_ref));
         memset(reach_new, 0x5A, REACH * sizeof(*reach_new));
         call_ref(reach_ref, theta, &steps);
