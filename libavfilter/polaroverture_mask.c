@@ -169,9 +169,10 @@ static void spin_reach_c(float *reach, const float *theta,
     for (int k = 0; k < 4; k++)
         reach[k] = 0;
     for (int n = 1; n <= s->steps; n++) {
+        double p = (double)n / s->steps;
         int done = 0;
         for (int k = 0; k < 4; k++) {
-            double p = (double)n / s->steps, u = s->u0[k] - n * s->turn, f;
+            double u = s->u0[k] - n * s->turn, f;
             /* one turn back into the table, without the libm floor */
             int turns = (int)(u * (1.0 / s->size));
             turns -= u < turns * (double)s->size;

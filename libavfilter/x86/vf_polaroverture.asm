@@ -443,51 +443,37 @@ cglobal polaroverture_codes_spin_%2, 5, 7, 16, 3 * mmsize, codes, table, row, \
     subps         m0, m6                ; frac of r
     paddd         m4, m5
     movu [rsp + 2 * mmsize], m3         ; frac of the direction
-    vpermq        m5, m4, q3120         ; as GATHER_PAIR, for both directions
+    GATHER_PAIR    1, 2, 6, 4, 5        ; this direction, column and next
     paddd         m4, [rsp]
-    vpermq        m4, m4, q3120         ; the next direction
-    pcmpeqd       m6, m6
-    vgatherdpd    m1, [tableq + xm5*4], m6
-    vextracti128 xm5, m5, 1
-    pcmpeqd       m6, m6
-    vgatherdpd    m2, [tableq + xm5*4], m6
-    pcmpeqd       m6, m6
-    vgatherdpd    m5, [tableq + xm4*4], m6
-    vextracti128 xm4, m4, 1
-    pcmpeqd       m6, m6
-    vgatherdpd    m3, [tableq + xm4*4], m6
-    shufps        m6, m1, m2, q2020     ; this direction, column and next
-    shufps        m1, m1, m2, q3131
-    shufps        m2, m5, m3, q2020     ; the next direction's
-    shufps        m5, m5, m3, q3131
+    GATHER_PAIR    3, 2, 6, 4, 4        ; the next direction's
     ; where all four are finite (most vectors: never is the map's tail),
     ; the lerps are plain: their sum is then finite, but not otherwise
-    addps         m3, m6, m1
-    addps         m3, m2
-    addps         m3, m5
-    andps         m3, [pd_abs]
-    vcmpps        m3, m3, [ps_inf], 1
-    vmovmskps    t0d, m3
+    addps         m2, m5, m1
+    addps         m2, m4
+    addps         m2, m3
+    andps         m2, [pd_abs]
+    vcmpps        m2, m2, [ps_inf], 1
+    vmovmskps    t0d, m2
     cmp          t0d, 0xff
     jne .nonfinite
-    subps         m1, m6
+    subps         m1, m5
     mulps         m1, m0
-    addps         m6, m1                ; v0 + (v1 - v0) frac, as in LERP
-    subps         m5, m2
-    mulps         m5, m0
-    addps         m2, m5
+    addps         m5, m1                ; v0 + (v1 - v0) frac, as in LERP
+    subps         m3, m4
+    mulps         m3, m0
+    addps         m4, m3
     movu          m3, [rsp + 2 * mmsize]
-    subps         m2, m6
-    mulps         m2, m3
-    addps         m6, m2
+    subps         m4, m5
+    mulps         m4, m3
+    addps         m5, m4
     jmp .reveal
 .nonfinite:
-    LERP           6, 1, 0, 3, 4        ; this direction's reveal time
-    LERP           2, 5, 0, 3, 4        ; the next direction's
+    LERP           5, 1, 0, 2, 6        ; this direction's reveal time
+    LERP           4, 3, 0, 2, 6        ; the next direction's
     movu          m3, [rsp + 2 * mmsize]
-    LERP           6, 2, 3, 1, 4
+    LERP           5, 4, 3, 1, 2
 .reveal:
-    mova          m0, m6                ; T, the reveal time
+    mova          m0, m5                ; T, the reveal time
     pcmpeqd       m2, m2
 %endif
     ; the code of T, PO_CODE_NEVER where m2 or the range test is false
