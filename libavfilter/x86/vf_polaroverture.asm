@@ -388,34 +388,38 @@ BLEND_RAMP 16
     vblendvps    m%1, m%5, m%4, m%1
 %endmacro
 
-; m%5 = the table entries at the indices in m%4, m%1 = the entries after
-; them: a pair of floats per sample, gathered as one double, four samples at
-; a time (half the loads of gathering them one by one); m%2, m%3 clobbered,
-; m%4 too if it is m%5
-%macro GATHER_PAIR 5
-    vpermq       m%5, m%4, q3120        ; samples 0, 1, 4, 5 | 2, 3, 6, 7
-    pcmpeqd      m%3, m%3
-    vgatherdpd   m%2, [tableq + xm%5*4], m%3
-    vextracti128 xm%5, m%5, 1
-    pcmpeqd      m%3, m%3
-    vgatherdpd   m%1, [tableq + xm%5*4], m%3
-    ; within each 128-bit lane: the first floats, then the second ones, of
-    ; samples 0-3 and 4-7
-    shufps       m%5, m%2, m%1, q2020
-    shufps       m%1, m%2, m%1, q3131
+; m%1 = the pairs of floats of the table at %4 at the offsets of samples %3,
+; %3 + 1 | %3 + 4, %3 + 5 at [rsp + offsets]; m%2 clobbered. Plain 8-byte
+; loads: vgatherdpd made the builds 13-15% slower on AMD Zen 4, and gathers
+; are slow on Zen 1-3 and Haswell too (AV_CPU_FLAG_SLOW_GATHER)
+%macro LOAD_PAIRS 4
+    mov          t1d, [rsp + offsets + 4 * %3]
+    mov          t2d, [rsp + offsets + 4 * %3 + 4]
+    movq        xm%1, [%4 + 4 * t1q]
+    movhps      xm%1, [%4 + 4 * t2q]
+    mov          t1d, [rsp + offsets + 4 * %3 + 16]
+    mov          t2d, [rsp + offsets + 4 * %3 + 20]
+    movq        xm%2, [%4 + 4 * t1q]
+    movhps      xm%2, [%4 + 4 * t2q]
+    vinsertf128  m%1, m%1, xm%2, 1
 %endmacro
 
 ; %1: curve or spin, %2: linear or spread
 %macro THRESHOLD_CODES 2
 %ifidn %1, curve
-cglobal polaroverture_codes_%2, 5, 7, 16, codes, table, row, start, end, x, t0
+cglobal polaroverture_codes_%2, 5, 9, 16, mmsize, codes, table, row, start, \
+                                                 end, x, t0, t1, t2
+    %define offsets 0
     ROW_CONSTANTS 24                    ; 1 / R
 %else
-cglobal polaroverture_codes_spin_%2, 5, 7, 16, 3 * mmsize, codes, table, row, \
-                                                           start, end, x, t0
+cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
+                                            row, start, end, x, t0, t1, t2, next
+    %define offsets (3 * mmsize)
     ROW_CONSTANTS 36                    ; rho_scale
     vpbroadcastd  m1, [rowq + 44]
     movu      [rsp], m1                 ; the map's row length
+    movsxd       t0q, dword [rowq + 44]
+    lea        nextq, [tableq + 4 * t0q] ; the next direction's row
     vbroadcastss  m1, [rowq + 40]
     movu [rsp + mmsize], m1             ; the last column
 %endif
@@ -429,7 +433,13 @@ cglobal polaroverture_codes_spin_%2, 5, 7, 16, 3 * mmsize, codes, table, row, \
     subps         m3, m5                ; frac of the direction
     paddd         m4, m7
 %ifidn %1, curve
-    GATHER_PAIR    2, 1, 6, 4, 5
+    movu      [rsp], m4
+    LOAD_PAIRS     1, 5, 0, tableq
+    LOAD_PAIRS     2, 5, 2, tableq
+    ; within each 128-bit lane: the entries, then the entries after them,
+    ; of samples 0-3 and 4-7
+    shufps        m5, m1, m2, q2020
+    shufps        m2, m1, m2, q3131
     LERP           5, 2, 3, 1, 4        ; 1 / |f|
     mulps         m0, m8
     mulps         m0, m5                ; T = r / R / |f|
@@ -443,9 +453,18 @@ cglobal polaroverture_codes_spin_%2, 5, 7, 16, 3 * mmsize, codes, table, row, \
     subps         m0, m6                ; frac of r
     paddd         m4, m5
     movu [rsp + 2 * mmsize], m3         ; frac of the direction
-    GATHER_PAIR    1, 2, 6, 4, 5        ; this direction, column and next
-    paddd         m4, [rsp]
-    GATHER_PAIR    3, 2, 6, 4, 4        ; the next direction's
+    movu [rsp + 3 * mmsize], m4
+    LOAD_PAIRS     1, 5, 0, tableq      ; this direction
+    LOAD_PAIRS     2, 5, 2, tableq
+    LOAD_PAIRS     3, 5, 0, nextq       ; the next one
+    LOAD_PAIRS     4, 5, 2, nextq
+    ; within each 128-bit lane: the column's values, then the next
+    ; column's, of samples 0-3 and 4-7, of this direction and the next
+    shufps        m5, m1, m2, q2020
+    shufps        m1, m1, m2, q3131
+    shufps        m2, m3, m4, q2020
+    shufps        m3, m3, m4, q3131
+    SWAP           2, 4
     ; where all four are finite (most vectors: never is the map's tail),
     ; the lerps are plain: their sum is then finite, but not otherwise
     addps         m2, m5, m1
