@@ -337,20 +337,22 @@ BLEND_RAMP 16
 ; quadrant for any dx, and r is clipped to the map) and stored sample by
 ; sample.
 
-; row constants: m7 = base, m8 = 1 / R (curve) or rho_scale (spin), m9 = |dy|
-; num_y quarter, m10 = num_x quarter, m11 = |dy|, m12 = dy^2, m13 = dx0,
-; m14 = step, m15 = x of the vector's samples
+; row constants: m7 = base, m8 = 1 / R (curve) or rho_scale (spin), [rsp] =
+; num_x quarter, [rsp + mmsize] = |dy| num_y quarter, m11 = |dy|, m12 = dy^2,
+; m13 = dx0, m14 = step, m15 = x of the vector's samples
 %macro ROW_CONSTANTS 1 ; offset of m8's field
     vbroadcastss m13, [rowq]
     vbroadcastss m14, [rowq + 4]
     vbroadcastss m12, [rowq + 8]
     vbroadcastss m11, [rowq + 12]
     vbroadcastss  m1, [rowq + 32]       ; quarter, a power of two: the
-    vbroadcastss m10, [rowq + 16]       ; products are exact
-    mulps        m10, m1
-    vbroadcastss  m9, [rowq + 20]
-    mulps         m9, m11
-    mulps         m9, m1
+    vbroadcastss  m2, [rowq + 16]       ; products are exact
+    mulps         m2, m1
+    movu      [rsp], m2
+    vbroadcastss  m2, [rowq + 20]
+    mulps         m2, m11
+    mulps         m2, m1
+    movu [rsp + mmsize], m2
     vbroadcastss  m8, [rowq + %1]
     vpbroadcastd  m7, [rowq + 28]
     movd        xm15, startd
@@ -359,20 +361,22 @@ BLEND_RAMP 16
     cvtdq2ps     m15, m15               ; exact below 2^24
 %endmacro
 
-; ff_polaroverture_row_polar(): m0 = r, m3 = u; m1, m2 clobbered
-%macro ROW_POLAR 0
-    mulps         m0, m15, m14
-    addps         m0, m13               ; dx
-    andps         m1, m0, [pd_abs]      ; |dx|
-    mulps         m0, m0
-    addps         m0, m12
-    sqrtps        m0, m0                ; r
+; ff_polaroverture_row_polar() of the vector at m15: m%1 = r, m%2 = u; then
+; m15 = the next vector's x; m1, m2 clobbered
+%macro ROW_POLAR 2
+    mulps        m%1, m15, m14
+    addps        m%1, m13               ; dx
+    andps         m1, m%1, [pd_abs]     ; |dx|
+    mulps        m%1, m%1
+    addps        m%1, m12
+    sqrtps       m%1, m%1               ; r
     addps         m2, m1, m11           ; s = |dx| + |dy|
-    mulps         m3, m1, m10
-    addps         m3, m9
-    divps         m3, m2
+    mulps        m%2, m1, [rsp]
+    addps        m%2, [rsp + mmsize]
+    divps        m%2, m2
     ; 0 / 0 at the center is NaN, which maxps replaces by its second operand
-    maxps         m3, [ps_0]            ; u
+    maxps        m%2, [ps_0]            ; u
+    addps        m15, [ps_8]
 %endmacro
 
 ; ff_polaroverture_lerp(m%1, m%2, m%3) into m%1; m%2, m%4, m%5 clobbered
@@ -407,33 +411,38 @@ BLEND_RAMP 16
 ; %1: curve or spin, %2: linear or spread
 %macro THRESHOLD_CODES 2
 %ifidn %1, curve
-cglobal polaroverture_codes_%2, 5, 9, 16, mmsize, codes, table, row, start, \
-                                                 end, x, t0, t1, t2
-    %define offsets 0
+cglobal polaroverture_codes_%2, 5, 9, 16, 3 * mmsize, codes, table, row, \
+                                                     start, end, x, t0, t1, t2
+    %define offsets (2 * mmsize)
     ROW_CONSTANTS 24                    ; 1 / R
 %else
-cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
+cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
                                             row, start, end, x, t0, t1, t2, next
-    %define offsets (3 * mmsize)
+    %define offsets (5 * mmsize)
     ROW_CONSTANTS 36                    ; rho_scale
     vpbroadcastd  m1, [rowq + 44]
-    movu      [rsp], m1                 ; the map's row length
+    movu [rsp + 2 * mmsize], m1         ; the map's row length
     movsxd       t0q, dword [rowq + 44]
     lea        nextq, [tableq + 4 * t0q] ; the next direction's row
     vbroadcastss  m1, [rowq + 40]
-    movu [rsp + mmsize], m1             ; the last column
+    movu [rsp + 3 * mmsize], m1         ; the last column
 %endif
     mov           xq, startq
     cmp           xq, endq
     jge .end
+    ; each vector's square root and division go ahead of the previous
+    ; vector's lookups, which would otherwise wait on them (10-15% faster)
+    ROW_POLAR      9, 10
 .loop:
-    ROW_POLAR
+    mova          m0, m9
+    mova          m3, m10
+    ROW_POLAR      9, 10
     cvttps2dq     m4, m3
     cvtdq2ps      m5, m4
     subps         m3, m5                ; frac of the direction
     paddd         m4, m7
 %ifidn %1, curve
-    movu      [rsp], m4
+    movu [rsp + offsets], m4
     LOAD_PAIRS     1, 5, 0, tableq
     LOAD_PAIRS     2, 5, 2, tableq
     ; within each 128-bit lane: the entries, then the entries after them,
@@ -445,15 +454,15 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
     mulps         m0, m5                ; T = r / R / |f|
     pcmpeqd       m2, m2                ; (|f| = 0 or NaN: T is inf or NaN)
 %else
-    pmulld        m4, [rsp]
+    pmulld        m4, [rsp + 2 * mmsize]
     mulps         m0, m8
-    minps         m0, [rsp + mmsize]    ; r in map columns
+    minps         m0, [rsp + 3 * mmsize] ; r in map columns
     cvttps2dq     m5, m0
     cvtdq2ps      m6, m5
     subps         m0, m6                ; frac of r
     paddd         m4, m5
-    movu [rsp + 2 * mmsize], m3         ; frac of the direction
-    movu [rsp + 3 * mmsize], m4
+    movu [rsp + 4 * mmsize], m3         ; frac of the direction
+    movu [rsp + offsets], m4
     LOAD_PAIRS     1, 5, 0, tableq      ; this direction
     LOAD_PAIRS     2, 5, 2, tableq
     LOAD_PAIRS     3, 5, 0, nextq       ; the next one
@@ -481,7 +490,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
     subps         m3, m4
     mulps         m3, m0
     addps         m4, m3
-    movu          m3, [rsp + 2 * mmsize]
+    movu          m3, [rsp + 4 * mmsize]
     subps         m4, m5
     mulps         m4, m3
     addps         m5, m4
@@ -489,7 +498,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
 .nonfinite:
     LERP           5, 1, 0, 2, 6        ; this direction's reveal time
     LERP           4, 3, 0, 2, 6        ; the next direction's
-    movu          m3, [rsp + 2 * mmsize]
+    movu          m3, [rsp + 4 * mmsize]
     LERP           5, 4, 3, 1, 2
 .reveal:
     mova          m0, m5                ; T, the reveal time
@@ -512,7 +521,6 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 4 * mmsize, codes, table, \
     vblendvps     m0, m1, m0, m2
     vextracti128 xm1, m0, 1
     packusdw     xm0, xm1
-    addps        m15, [ps_8]
     lea          t0q, [xq + 8]
     cmp          t0q, endq
     jg .last
