@@ -337,8 +337,11 @@ void ff_polaroverture_area_count(const POMask *luma, int y0, int y1,
                                  uint32_t *count)
 {
     const uint16_t *codes = luma->codes + (size_t)y0 * luma->width;
+    /* not in the loop's condition: count[] might alias luma->width, which
+     * made every count reload it (2.5x slower) */
+    const size_t n = (size_t)(y1 - y0) * luma->width;
 
-    for (size_t i = 0; i < (size_t)(y1 - y0) * luma->width; i++)
+    for (size_t i = 0; i < n; i++)
         count[codes[i]]++;
 }
 
@@ -519,13 +522,18 @@ static void mask_tile_row(POMask *m, const POMaskDSPContext *dsp, int ty)
 void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
                                      const POPolarParams *pp,
                                      const POMaskDSPContext *dsp,
-                                     enum POCodeMap map, int ty0, int ty1)
+                                     enum POCodeMap map, int ty0, int ty1,
+                                     uint32_t *count)
 {
     for (int ty = ty0; ty < ty1; ty++) {
-        mask_rows(m, curve, pp, dsp, map, ty * PO_TILE_H,
-                  FFMIN((ty + 1) * PO_TILE_H, m->height));
-        /* while the tile row is still in the cache */
+        int y0 = ty * PO_TILE_H, y1 = FFMIN(y0 + PO_TILE_H, m->height);
+
+        mask_rows(m, curve, pp, dsp, map, y0, y1);
+        /* while the tile row is still in the cache (area timing's count
+         * from memory took as long as the build itself at 2160p) */
         mask_tile_row(m, dsp, ty);
+        if (count)
+            ff_polaroverture_area_count(m, y0, y1, count);
     }
 }
 
@@ -534,5 +542,6 @@ void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,
                                  const POMaskDSPContext *dsp,
                                  enum POCodeMap map)
 {
-    ff_polaroverture_mask_tile_rows(m, curve, pp, dsp, map, 0, m->tiles_y);
+    ff_polaroverture_mask_tile_rows(m, curve, pp, dsp, map, 0, m->tiles_y,
+                                    NULL);
 }

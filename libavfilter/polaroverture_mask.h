@@ -416,11 +416,16 @@ int ff_polaroverture_mask_alloc(POMask *m, int width, int height);
 
 void ff_polaroverture_mask_free(POMask *m);
 
-/** Fill the codes and code ranges of tile rows [ty0, ty1) of a mask. */
+/**
+ * Fill the codes and code ranges of tile rows [ty0, ty1) of a mask.
+ * @param count NULL, or PO_NB_CODES counts to add the new codes to, as
+ *              ff_polaroverture_area_count() does, while they are in the cache
+ */
 void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
                                      const POPolarParams *pp,
                                      const POMaskDSPContext *dsp,
-                                     enum POCodeMap map, int ty0, int ty1);
+                                     enum POCodeMap map, int ty0, int ty1,
+                                     uint32_t *count);
 
 /** Fill all codes and tile ranges of an allocated mask. */
 void ff_polaroverture_mask_build(POMask *m, const POCurve *curve,

@@ -347,6 +347,7 @@ typedef struct MaskJob {
     const POCurve *curve;
     const POMaskDSPContext *dsp;
     enum POCodeMap codes;
+    uint32_t *area_count;       ///< PO_NB_CODES luma code counts a slice, or NULL
 } MaskJob;
 
 typedef struct SpinJob {
@@ -368,19 +369,6 @@ static int spin_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
     return 0;
 }
 
-static int area_count_slice(AVFilterContext *ctx, void *arg, int jobnr,
-                            int nb_jobs)
-{
-    PolarOvertureContext *s = ctx->priv;
-    uint32_t *count = s->area_scratch + (size_t)jobnr * PO_NB_CODES;
-    int h = s->masks[0].height;
-
-    memset(count, 0, PO_NB_CODES * sizeof(*count));
-    ff_polaroverture_area_count(&s->masks[0], ff_slice_pos(h, jobnr, nb_jobs),
-                                ff_slice_pos(h, jobnr + 1, nb_jobs), count);
-    return 0;
-}
-
 static int area_apply_slice(AVFilterContext *ctx, void *arg, int jobnr,
                             int nb_jobs)
 {
@@ -394,16 +382,14 @@ static int area_apply_slice(AVFilterContext *ctx, void *arg, int jobnr,
 }
 
 /**
- * Area timing for the masks in the context, in slices: counts per slice,
- * summed in a fixed order, so that the ranks do not depend on threads.
+ * Area timing for the masks in the context, from the counts of the jobs
+ * slices that built them (integer sums: the ranks do not depend on threads).
  */
-static void area_remap(AVFilterContext *ctx)
+static void area_remap(AVFilterContext *ctx, int jobs)
 {
     PolarOvertureContext *s = ctx->priv;
-    int jobs = FFMIN(s->area_jobs, s->masks[0].height);
     uint32_t *count = s->area_scratch;
 
-    ff_filter_execute(ctx, area_count_slice, NULL, NULL, jobs);
     for (int j = 1; j < jobs; j++)
         for (int c = 0; c < PO_NB_CODES; c++)
             count[c] += count[(size_t)j * PO_NB_CODES + c];
@@ -419,14 +405,22 @@ static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const MaskJob *job = arg;
 
+    uint32_t *count = NULL;
+
+    if (job->area_count) {
+        count = job->area_count + (size_t)jobnr * PO_NB_CODES;
+        memset(count, 0, PO_NB_CODES * sizeof(*count));
+    }
     for (int i = 0; i < job->nb_masks; i++) {
         POMask *m = &job->masks[i];
         int n = m->tiles_y;
 
+        /* the luma mask gives the distribution of area timing */
         ff_polaroverture_mask_tile_rows(m, job->curve, &job->pp[i], job->dsp,
                                         job->codes,
                                         ff_slice_pos(n, jobnr, nb_jobs),
-                                        ff_slice_pos(n, jobnr + 1, nb_jobs));
+                                        ff_slice_pos(n, jobnr + 1, nb_jobs),
+                                        i ? NULL : count);
     }
     return 0;
 }
@@ -453,6 +447,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     POMask fresh[2] = { { 0 } };
     POSpinMap spin = { NULL };
     MaskJob job;
+    int mask_jobs;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
                                                        : PO_CODES_LINEAR;
     int ret;
@@ -525,6 +520,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     job.curve    = s->curve_tab;
     job.dsp      = &s->mask_dsp;
     job.codes    = codes;
+    job.area_count = s->timing == PO_TIMING_AREA ? s->area_scratch : NULL;
     for (int i = 0; i < s->nb_masks; i++) {
         if (fresh[i].codes) {
             ff_polaroverture_mask_free(&masks[i]);
@@ -534,8 +530,10 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         job.pp[i].log2_sx = i ? desc->log2_chroma_w : 0;
         job.pp[i].log2_sy = i ? desc->log2_chroma_h : 0;
     }
-    ff_filter_execute(ctx, mask_slice, &job, NULL,
-                      FFMIN(masks[s->nb_masks - 1].tiles_y, nb_jobs));
+    mask_jobs = FFMIN(masks[s->nb_masks - 1].tiles_y, nb_jobs);
+    if (job.area_count) /* a slice's counts each in area_scratch */
+        mask_jobs = FFMIN(mask_jobs, s->area_jobs);
+    ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
     /* the map is as large as a mask at 1080p: not kept */
     ff_polaroverture_spin_free(&spin);
     s->curve_tab_valid = 1;
@@ -545,7 +543,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
                "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
                "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
     if (s->timing == PO_TIMING_AREA)
-        area_remap(ctx);
+        area_remap(ctx, mask_jobs);
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
