@@ -109,6 +109,7 @@ typedef struct PolarOvertureContext {
     int area_jobs;
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
+    int *tile_run_end[2];       ///< per frame: the next tile of another weight
     int hard;                   ///< per frame: a hard switch at hard_cut
     unsigned hard_cut;          ///< codes below it show B (A if hard_swap)
     int hard_swap;
@@ -315,8 +316,10 @@ static av_cold void uninit(AVFilterContext *ctx)
     free_masks(s->masks);
     av_freep(&s->curve_tab);
     av_freep(&s->area_scratch);
-    for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++)
+    for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++) {
         av_freep(&s->tile_weight[i]);
+        av_freep(&s->tile_run_end[i]);
+    }
     av_frame_free(&s->main_pending);
     av_frame_free(&s->main_last);
     av_frame_free(&s->second_cur);
@@ -655,11 +658,14 @@ static int config_output(AVFilterLink *outlink)
     if ((ret = build_masks(ctx, s->curve, 1)) < 0)
         return ret;
     for (int i = 0; i < s->nb_masks; i++) {
+        size_t tiles = (size_t)s->masks[i].tiles_x * s->masks[i].tiles_y;
+
         av_freep(&s->tile_weight[i]);
-        s->tile_weight[i] =
-            av_malloc_array((size_t)s->masks[i].tiles_x * s->masks[i].tiles_y,
-                            sizeof(*s->tile_weight[i]));
-        if (!s->tile_weight[i])
+        av_freep(&s->tile_run_end[i]);
+        s->tile_weight[i]  = av_malloc_array(tiles, sizeof(*s->tile_weight[i]));
+        s->tile_run_end[i] = av_malloc_array(tiles,
+                                             sizeof(*s->tile_run_end[i]));
+        if (!s->tile_weight[i] || !s->tile_run_end[i])
             return AVERROR(ENOMEM);
     }
 
@@ -732,7 +738,7 @@ static void set_soft(PolarOvertureContext *s, double q)
 }
 
 /** Set up the edge and the tile classes for time t of the transition. */
-static void set_progress(PolarOvertureContext *s, int64_t t)
+static void set_edge(PolarOvertureContext *s, int64_t t)
 {
     double p = (double)t * s->progress_step.num / s->progress_step.den;
 
@@ -772,6 +778,32 @@ static void set_progress(PolarOvertureContext *s, int64_t t)
     classify_hard(s);
 }
 
+/*
+ * The runs of tiles of one weight in each tile row, once a frame: finding
+ * them row by row took a quarter of a 1080p hard-edge frame.
+ */
+static void find_tile_runs(PolarOvertureContext *s)
+{
+    for (int i = 0; i < s->nb_masks; i++) {
+        const POMask *m = &s->masks[i];
+
+        for (int ty = 0; ty < m->tiles_y; ty++) {
+            const int32_t *w = s->tile_weight[i] + (size_t)ty * m->tiles_x;
+            int *end = s->tile_run_end[i] + (size_t)ty * m->tiles_x;
+
+            end[m->tiles_x - 1] = m->tiles_x;
+            for (int tx = m->tiles_x - 2; tx >= 0; tx--)
+                end[tx] = w[tx + 1] == w[tx] ? end[tx + 1] : tx + 1;
+        }
+    }
+}
+
+static void set_progress(PolarOvertureContext *s, int64_t t)
+{
+    set_edge(s, t);
+    find_tile_runs(s);
+}
+
 typedef struct ThreadData {
     AVFrame *out;
     const AVFrame *a, *b;
@@ -786,6 +818,7 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
     for (int p = 0; p < s->nb_planes; p++) {
         const POMask *m = &s->masks[s->plane_mask[p]];
         const int32_t *tile_weight = s->tile_weight[s->plane_mask[p]];
+        const int *tile_run_end = s->tile_run_end[s->plane_mask[p]];
         int y_start = ff_slice_pos(m->height, jobnr, nb_jobs);
         int y_end   = ff_slice_pos(m->height, jobnr + 1, nb_jobs);
 
@@ -796,15 +829,15 @@ static int blend_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
             const uint16_t *codes = m->codes + (size_t)y * m->width;
             const int32_t *row_weight =
                 tile_weight + (y / PO_TILE_H) * m->tiles_x;
+            const int *row_run_end =
+                tile_run_end + (y / PO_TILE_H) * m->tiles_x;
 
             /* runs of tiles of one class: copies, uniform blends or per
              * sample */
             for (int tx = 0; tx < m->tiles_x;) {
                 int32_t w = row_weight[tx];
-                int end = tx + 1, x0, n;
+                int end = row_run_end[tx], x0, n;
 
-                while (end < m->tiles_x && row_weight[end] == w)
-                    end++;
                 x0 = tx * PO_TILE_W;
                 n  = FFMIN(end * PO_TILE_W, m->width) - x0;
                 if (!w)
