@@ -600,7 +600,8 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
 ; m8 = u0, m9 = turn, m10 = 1 / steps, m11 = size, m12 = 1 / size,
 ; xm13 = size - 1, m14 = n, m15 = the running maximum
 INIT_YMM avx2
-cglobal polaroverture_spin_reach, 3, 6, 16, reach, theta, steps, n, last, done
+cglobal polaroverture_spin_reach, 3, 8, 16, 16, reach, theta, steps, n, last, \
+                                               done, t0, t1
     movu          m8, [stepsq]
     vbroadcastsd  m9, [stepsq + 32]
     mov           nd, [stepsq + 40]
@@ -643,10 +644,17 @@ cglobal polaroverture_spin_reach, 3, 6, 16, reach, theta, steps, n, last, done
     pminsd       xm1, xm13              ; i
     vcvtdq2pd     m2, xm1
     subpd         m0, m2                ; frac
-    ; theta[i] and theta[i + 1] of each direction, as one double
-    pcmpeqd       m3, m3
-    vgatherdpd    m4, [thetaq + xm1*4], m3
-    vextracti128 xm5, m4, 1
+    ; theta[i] and theta[i + 1] of each direction, as one double (plain
+    ; loads, as in LOAD_PAIRS)
+    movu      [rsp], xm1
+    mov          t0d, [rsp]
+    mov          t1d, [rsp + 4]
+    movq         xm4, [thetaq + 4 * t0q]
+    movhps       xm4, [thetaq + 4 * t1q]
+    mov          t0d, [rsp + 8]
+    mov          t1d, [rsp + 12]
+    movq         xm5, [thetaq + 4 * t0q]
+    movhps       xm5, [thetaq + 4 * t1q]
     shufps       xm6, xm4, xm5, q2020
     shufps       xm5, xm4, xm5, q3131
     vcvtps2pd     m6, xm6               ; v0
