@@ -407,7 +407,6 @@ static void area_remap(AVFilterContext *ctx, int jobs)
 static int mask_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const MaskJob *job = arg;
-
     uint32_t *count = NULL;
 
     if (job->area_count) {
@@ -534,7 +533,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         job.pp[i].log2_sy = i ? desc->log2_chroma_h : 0;
     }
     mask_jobs = FFMIN(masks[s->nb_masks - 1].tiles_y, nb_jobs);
-    if (job.area_count) /* a slice's counts each in area_scratch */
+    if (job.area_count) /* area_scratch holds area_jobs slices' counts */
         mask_jobs = FFMIN(mask_jobs, s->area_jobs);
     ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
     /* the map is as large as a mask at 1080p: not kept */
