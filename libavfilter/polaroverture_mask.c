@@ -262,6 +262,21 @@ void ff_polaroverture_spin_wrap(POSpinMap *sm)
     /* diamond angle 4 is 0 again */
     memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * PO_SPIN_STRIDE, sm->reveal,
            2 * PO_SPIN_STRIDE * sizeof(*sm->reveal));
+    /* spin_invert() writes finite times, then +inf: a bisection a row */
+    sm->finite_cols = PO_SPIN_STRIDE;
+    for (int i = 0; i < PO_SPIN_THETAS + 2; i++) {
+        const float *row = sm->reveal + (size_t)i * PO_SPIN_STRIDE;
+        int lo = 0, hi = sm->finite_cols;
+
+        while (lo < hi) {
+            int mid = lo + (hi - lo) / 2;
+            if (isfinite(row[mid]))
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        sm->finite_cols = lo;
+    }
 }
 
 void ff_polaroverture_spin_free(POSpinMap *sm)
@@ -475,6 +490,29 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
  */
 #define PO_CODE_BLOCK 256
 
+/*
+ * Whether every map entry that a turning curve's kernel reads for samples
+ * [a, b) of a row is finite. It reads columns up to one after that of the
+ * largest r, at a or b - 1: along a row, r grows with |dx|, which the
+ * kernels' rounded operations keep.
+ */
+static int spin_segment_finite(const POCodeRow *row, const POSpinMap *sm,
+                               int a, int b)
+{
+    int last = 0;
+
+    /* a kernel reads no further than column PO_SPIN_RHOS + 1 */
+    if (sm->finite_cols == PO_SPIN_STRIDE)
+        return 1;
+    for (int k = 0; k < 2; k++) {
+        float u, w = ff_polaroverture_row_polar(row, k ? b - 1 : a, &u) *
+                     row->rho_scale;
+        w = w < row->rho_last ? w : row->rho_last;
+        last = FFMAX(last, (int)w + 1);
+    }
+    return last < sm->finite_cols;
+}
+
 static void mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
                       const POMaskDSPContext *dsp, enum POCodeMap map,
                       int y0, int y1)
@@ -495,11 +533,19 @@ static void mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
         int x1 = FFMIN(x0 + PO_CODE_BLOCK, m->width);
         for (int y = y0; y < y1; y++) {
             uint16_t *codes = m->codes + (size_t)y * m->width;
+            POCodeRow *r = row[y - y0];
             int mid = av_clip(split[y - y0], x0, x1);
+
+            if (pp->spin) {
+                r[0].finite = mid > x0 &&
+                              spin_segment_finite(&r[0], pp->spin, x0, mid);
+                r[1].finite = mid < x1 &&
+                              spin_segment_finite(&r[1], pp->spin, mid, x1);
+            }
             if (mid > x0)
-                kernel(codes, table, row[y - y0], x0, mid);
+                kernel(codes, table, &r[0], x0, mid);
             if (mid < x1)
-                kernel(codes, table, row[y - y0] + 1, mid, x1);
+                kernel(codes, table, &r[1], mid, x1);
         }
     }
 }

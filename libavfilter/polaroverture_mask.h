@@ -119,6 +119,11 @@ typedef struct POSpinMap {
      */
     float *reveal;
     double rho_max;     ///< r / R of column PO_SPIN_RHOS
+    /**
+     * the fewest leading finite entries of a row: a row is finite up to the
+     * column its turning curve never reaches, +inf after it
+     */
+    int finite_cols;
 } POSpinMap;
 
 /** Where a plane's samples sit and how the polar coordinates are taken. */
@@ -156,7 +161,7 @@ typedef struct POMask {
  * the center, for the threshold kernels. They work in single precision, C
  * and SIMD alike, in the order ff_polaroverture_row_threshold() gives, so
  * that both return the same codes.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 44.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 48.
  */
 typedef struct POCodeRow {
     float dx0;          ///< dx of the row's sample 0
@@ -175,6 +180,11 @@ typedef struct POCodeRow {
     float rho_scale;    ///< map columns per luma pixel of r
     float rho_last;     ///< PO_SPIN_RHOS, the column of rho_max
     int rho_stride;     ///< PO_SPIN_STRIDE, the map's row length
+    /**
+     * nonzero if every map entry that samples [start, end) read is finite,
+     * so that the SIMD kernels need not test for never (the same codes)
+     */
+    int finite;
 } POCodeRow;
 
 /**
@@ -375,7 +385,7 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
  * Build the reveal-time map of a curve turning by spin radians, in slices:
  * allocate the map (zeroed before, or built before) unless it is and set
  * its reach, rho_max R from the center, fill directions [i0, i1) of
- * PO_SPIN_THETAS, then the rows after the turn.
+ * PO_SPIN_THETAS, then the rows after the turn and finite_cols.
  * @return 0 or AVERROR(ENOMEM)
  */
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);

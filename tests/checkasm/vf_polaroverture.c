@@ -158,11 +158,11 @@ static void randomize_curve(float *dir)
 #define SPIN_STRIDE  (SPIN_RHOS + 2)
 #define SPIN_SIZE    ((4 * SPIN_QUARTER + 2) * SPIN_STRIDE)
 
-static void randomize_reveal(float *reveal)
+static void randomize_reveal(float *reveal, int finite)
 {
     for (int i = 0; i < SPIN_SIZE; i++)
-        reveal[i] = rnd() % 16 ? (rnd() & 0xFFFFFF) / (float)(1 << 24)
-                               : INFINITY;
+        reveal[i] = finite || rnd() % 16 ? (rnd() & 0xFFFFFF) / (float)(1 << 24)
+                                         : INFINITY;
 }
 
 /* a row segment as the mask builder makes them, and odd ones: the center
@@ -189,11 +189,14 @@ static void randomize_code_row(POCodeRow *row, int i, int spin)
     row->rho_scale  = SPIN_RHOS / (float)(256 + rnd() % 4096);
     row->rho_last   = SPIN_RHOS;
     row->rho_stride = SPIN_STRIDE;
+    row->finite     = 0;
 }
 
 static void check_thresholds(void)
 {
     static float dir[PO_CURVE_STEPS + 2], reveal[SPIN_SIZE];
+    /* a map without never, whose segments may say so (POCodeRow.finite) */
+    static float finite_reveal[SPIN_SIZE];
     LOCAL_ALIGNED_32(uint16_t, codes_ref, [SAMPLES]);
     LOCAL_ALIGNED_32(uint16_t, codes_new, [SAMPLES]);
     POMaskDSPContext dsp;
@@ -204,7 +207,8 @@ static void check_thresholds(void)
 
     ff_polaroverture_mask_dsp_init(&dsp);
     randomize_curve(dir);
-    randomize_reveal(reveal);
+    randomize_reveal(reveal, 0);
+    randomize_reveal(finite_reveal, 1);
 
     for (int k = 0; k < 4; k++) {
         void (*const kernels[])(uint16_t *, const float *, const POCodeRow *,
@@ -212,7 +216,7 @@ static void check_thresholds(void)
             dsp.codes_linear, dsp.codes_spread,
             dsp.codes_spin_linear, dsp.codes_spin_spread,
         };
-        const float *table = k < 2 ? dir : reveal;
+        const float *table;
 
         if (!check_func(kernels[k], "polaroverture_codes_%s", names[k]))
             continue;
@@ -225,6 +229,9 @@ static void check_thresholds(void)
                                 : start + 1 + rnd() % (MAX_WIDTH - start);
 
             randomize_code_row(&row, i, k >= 2);
+            table = k < 2 ? dir : i & 8 ? finite_reveal : reveal;
+            if (table == finite_reveal)
+                row.finite = i & 16;
             memset(codes_ref, 0x5A, SAMPLES * sizeof(*codes_ref));
             memset(codes_new, 0x5A, SAMPLES * sizeof(*codes_new));
             call_ref(codes_ref, table, &row, start, end);
@@ -232,7 +239,8 @@ static void check_thresholds(void)
             if (memcmp(codes_ref, codes_new, SAMPLES * sizeof(*codes_ref)))
                 fail();
         }
-        bench_new(codes_new, table, &row, 0, MAX_WIDTH);
+        row.finite = 0;
+        bench_new(codes_new, k < 2 ? dir : reveal, &row, 0, MAX_WIDTH);
     }
 
     if (check_func(dsp.tile_range, "polaroverture_tile_range")) {

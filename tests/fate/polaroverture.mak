@@ -1,6 +1,6 @@
 # polaroverture: framecrc of each format family, the paper's configuration
 # and each option. The graphs are in tests/filtergraphs/polaroverture-*.
-FATE_POLAROVERTURE_TESTS = 1x1 area expr fade gbrap gbrp12 gray gray16 half invert odd420 paper spin yuv410p yuv411p yuv420p yuv422p10 yuv440p yuva420p10 yuva444p16 yuvj420p 
+FATE_POLAROVERTURE_TESTS = 1x1 area expr fade gbrap gbrp12 gray gray16 half invert odd420 paper spin spingaps yuv410p yuv411p yuv420p yuv422p10 yuv440p yuva420p10 yuva444p16 yuvj420p 
 
 FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLAROVERTURE TESTSRC2 SMPTEHDBARS COLOR FORMAT SCALE, FILE_PROTOCOL) += \
     $(FATE_POLAROVERTURE_TESTS:%=fate-filter-polaroverture-%)
@@ -43,6 +43,10 @@ fate-filter-polaroverture-paper: CMD = framecrc -/filter_complex $(TARGET_PATH)/
 
 fate-filter-polaroverture-spin: tests/data/filtergraphs/polaroverture-spin
 fate-filter-polaroverture-spin: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-spin
+
+# a turn too short to reach between the petals: never in the map
+fate-filter-polaroverture-spingaps: tests/data/filtergraphs/polaroverture-spingaps
+fate-filter-polaroverture-spingaps: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-spingaps
 
 fate-filter-polaroverture-yuv410p: tests/data/filtergraphs/polaroverture-yuv410p
 fate-filter-polaroverture-yuv410p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuv410p
