@@ -538,14 +538,14 @@ static void mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
 
             if (pp->spin) {
                 r[0].finite = mid > x0 &&
-                              spin_segment_finite(&r[0], pp->spin, x0, mid);
+                              spin_segment_finite(r, pp->spin, x0, mid);
                 r[1].finite = mid < x1 &&
-                              spin_segment_finite(&r[1], pp->spin, mid, x1);
+                              spin_segment_finite(r + 1, pp->spin, mid, x1);
             }
             if (mid > x0)
-                kernel(codes, table, &r[0], x0, mid);
+                kernel(codes, table, r, x0, mid);
             if (mid < x1)
-                kernel(codes, table, &r[1], mid, x1);
+                kernel(codes, table, r + 1, mid, x1);
         }
     }
 }
