@@ -575,8 +575,8 @@ void ff_polaroverture_mask_tile_rows(POMask *m, const POCurve *curve,
         int y0 = ty * PO_TILE_H, y1 = FFMIN(y0 + PO_TILE_H, m->height);
 
         mask_rows(m, curve, pp, dsp, map, y0, y1);
-        /* while the tile row is still in the cache (area timing's count
-         * from memory took as long as the build itself at 2160p) */
+        /* while the tile row is still in the cache (and area timing's
+         * count then needs no second pass over the luma mask) */
         mask_tile_row(m, dsp, ty);
         if (count)
             ff_polaroverture_area_count(m, y0, y1, count);
