@@ -477,7 +477,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     SWAP           2, 4
     ; where all four are finite (most vectors: never is the map's tail),
     ; the lerps are plain: their sum is then finite, but not otherwise;
-    ; POCodeRow.finite says so for the whole segment (12% faster builds)
+    ; POCodeRow.finite says so for the whole segment (builds 4-7% faster)
     cmp    dword [rowq + 48], 0
     jne .plain
     addps         m2, m5, m1
