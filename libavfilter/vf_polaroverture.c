@@ -107,6 +107,12 @@ typedef struct PolarOvertureContext {
     int has_direction;          ///< the curve is positive somewhere
     uint32_t *area_scratch;     ///< PO_NB_CODES counts per slice
     int area_jobs;
+    /**
+     * Area timing: the codes are the ranks. Until a soft edge needs them,
+     * the codes stay as built and area_scratch[] holds each code's rank:
+     * a hard edge is the same cut on either (the rank is monotonic).
+     */
+    int codes_ranked;
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
     int *tile_run_end[2];       ///< per frame: the next tile of another weight
@@ -385,12 +391,12 @@ static int area_apply_slice(AVFilterContext *ctx, void *arg, int jobnr,
 }
 
 /**
- * Area timing for the masks in the context, from the counts of the jobs
- * slices that built them (integer sums: the ranks do not depend on threads).
+ * Area timing: the ranks of the codes in area_scratch[], from the counts
+ * of the jobs slices that built the masks (integer sums: the ranks do not
+ * depend on threads).
  */
-static void area_remap(AVFilterContext *ctx, int jobs)
+static void area_ranks(PolarOvertureContext *s, int jobs)
 {
-    PolarOvertureContext *s = ctx->priv;
     uint32_t *count = s->area_scratch;
 
     for (int j = 1; j < jobs; j++)
@@ -398,9 +404,42 @@ static void area_remap(AVFilterContext *ctx, int jobs)
             count[c] += count[(size_t)j * PO_NB_CODES + c];
     ff_polaroverture_area_ranks(count, (size_t)s->masks[0].width *
                                        s->masks[0].height);
+    s->codes_ranked = 0;
+}
+
+/**
+ * Replace the codes by their ranks for a soft edge, whose ramp is linear
+ * in the rank; a hard edge does without this pass (half the cost of a
+ * 2160p build beyond the masks themselves).
+ */
+static void rank_codes(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    if (s->timing != PO_TIMING_AREA || s->codes_ranked || s->softness <= 0)
+        return;
     for (int i = 0; i < s->nb_masks; i++)
         ff_filter_execute(ctx, area_apply_slice, &s->masks[i], NULL,
                           FFMIN(s->area_jobs, s->masks[i].tiles_y));
+    s->codes_ranked = 1;
+}
+
+/** The cut in the codes as they are for a cut in the ranks. */
+static unsigned unranked_cut(const PolarOvertureContext *s, unsigned cut)
+{
+    unsigned lo = 0, hi = PO_NB_CODES;
+
+    if (s->timing != PO_TIMING_AREA || s->codes_ranked)
+        return cut;
+    /* the first code whose rank is not below the cut */
+    while (lo < hi) {
+        unsigned mid = lo + (hi - lo) / 2;
+        if (s->area_scratch[mid] < cut)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
 }
 
 /* a slice of every mask, so that one pass over the threads builds all */
@@ -544,8 +583,10 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         av_log(ctx, AV_LOG_WARNING, "Nothing switches before the transition "
                "ends, which is a cut: the start point (x0 %g, y0 %g) is too "
                "far from the frame for reach %g\n", pp.x0, pp.y0, s->reach);
-    if (s->timing == PO_TIMING_AREA)
-        area_remap(ctx, mask_jobs);
+    if (s->timing == PO_TIMING_AREA) {
+        area_ranks(s, mask_jobs);
+        rank_codes(ctx);
+    }
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
@@ -774,6 +815,7 @@ static void set_edge(PolarOvertureContext *s, int64_t t)
         s->hard = 0;
         return;
     }
+    s->hard_cut = unranked_cut(s, s->hard_cut);
     classify_hard(s);
 }
 
@@ -1555,6 +1597,9 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
         return ret;
     }
     free_live(&saved);
+    /* a soft edge from now on: area timing's codes become the ranks */
+    if (s->masks[0].codes)
+        rank_codes(ctx);
     return 0;
 }
 

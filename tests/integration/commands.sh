@@ -39,6 +39,28 @@ for seq in "curve rose3|x0 0|curve=rose3:x0=0" "spin 2|reach 0.5|curve=cos:spin=
         "$(frames_of cmd 18 31)" "$(frames_of direct 18 31)"
 done
 
+# area timing: a hard edge cuts the codes as built, a soft edge ranks them
+# first, when it is set or the masks are built with it
+run "" "curve=cos:timing=area" area_base
+for cmd in "softness 0.2" "invert 1" "x0 0"; do
+    name=${cmd%% *}
+    value=${cmd#* }
+    run "0.6 polaroverture $cmd;" "curve=cos:timing=area" cmd
+    run "" "curve=cos:timing=area:$name=$value" direct
+    check_eq "timing=area, command '$cmd': frames from it on as if set from the start" \
+        "$(frames_of cmd 15 31)" "$(frames_of direct 15 31)"
+    check "timing=area, command '$cmd': it changed the output" test "$(frames_of cmd 15 31)" != "$(frames_of area_base 15 31)"
+done
+for seq in "softness 0.2|softness 0|timing=area" "softness 0.2|x0 0|timing=area:softness=0.2:x0=0" \
+           "x0 0|softness 0.2|timing=area:softness=0.2:x0=0"; do
+    first=${seq%%|*} rest=${seq#*|}
+    second=${rest%%|*} direct=${rest#*|}
+    run "0.6 polaroverture $first; 0.72 polaroverture $second;" "curve=cos:timing=area" cmd
+    run "" "curve=cos:$direct" direct
+    check_eq "timing=area, commands '$first', then '$second': frames after both as if set from the start" \
+        "$(frames_of cmd 18 31)" "$(frames_of direct 18 31)"
+done
+
 # geometry commands build new masks; softness, easing and invert only move
 # the edge, which every frame sets up, and build nothing
 for cmd in "curve rose3" "x0 0" "reach 0.5" "spin 2" "softness 0.2" "easing in" "invert 1"; do
