@@ -278,12 +278,43 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     xor           xq, xq
     mov          t2q, widthq
     %define step 16
+%if %1 == 8
+    ; 32 samples a loop, one full store: the 16-sample loop's lane
+    ; extraction and loop count were a tenth of its instructions
+    and          t2q, -32
+    jz .vector16
+.loop32:
+    RAMP16         2, [codesq + 2 * xq], 4
+    RAMP16         3, [codesq + 2 * xq + mmsize], 4
+    ; 2^15 - 1 stands in for 2^15 (see MIX16x8)
+    pminuw        m2, m13
+    pminuw        m3, m13
+    vpmovzxbw     m0, [aq + xq]
+    vpmovzxbw     m1, [bq + xq]
+    psubw         m1, m0
+    pmulhrsw      m1, m2
+    paddw         m0, m1
+    vpmovzxbw     m5, [aq + xq + 16]
+    vpmovzxbw     m6, [bq + xq + 16]
+    psubw         m6, m5
+    pmulhrsw      m6, m3
+    paddw         m5, m6
+    ; packuswb works within 128-bit lanes: put the quarters back in order
+    packuswb      m0, m5
+    vpermq        m0, m0, q3120
+    movu [dstq + xq], m0
+    add           xq, 32
+    cmp           xq, t2q
+    jl .loop32
+.vector16:
+    mov          t2q, widthq
+%endif
     and          t2q, -step
-    jz .tail
+    cmp           xq, t2q
+    jge .tail
 .loop:
     RAMP16         2, [codesq + 2 * xq], 4
 %if %1 == 8
-    ; 2^15 - 1 stands in for 2^15 (see MIX16x8)
     pminuw        m2, m13
     MIX_VECTOR     8, m2
 %else
