@@ -89,7 +89,8 @@ typedef struct PolarOvertureDSPContext {
     /**
      * A soft edge: dst[x] = A and B mixed by
      * ff_polaroverture_ramp_weight(codes[x]), rounded to nearest. Samples
-     * are 1 byte for depth 8, else 2 bytes; width is in samples.
+     * are 1 byte for depth 8, else 2 bytes, within the format's depth (the
+     * SIMD for depths up to 14 mixes in 16-bit lanes); width is in samples.
      */
     void (*blend_ramp)(uint8_t *dst, const uint8_t *a, const uint8_t *b,
                        const uint16_t *codes, const PORamp *ramp,

@@ -190,13 +190,22 @@ SELECT_CODES 16
     packusdw     xm%1, xm%2
 %endmacro
 
-; A and B mixed by the weights in %2 (words for 8 bits, dwords for 16) over
-; one vector of %1-bit samples at x
+; A and B mixed by the weights in %2 (words for 8 and 14 bits, dwords for
+; 16) over one vector of %1-bit samples at x. 14: 16-bit samples below 2^14,
+; so that b - a and its product fit pmulhrsw, exact as in MIX16x8 (2^15 - 1
+; stands in for 2^15 exactly for every |b - a| < 2^14)
 %macro MIX_VECTOR 2
 %if %1 == 8
     vpmovzxbw     m0, [aq + xq]
     MIX16x8        0, 1, [bq + xq], %2
     movu [dstq + xq], xm0
+%elif %1 == 14
+    movu          m0, [aq + 2 * xq]
+    movu          m1, [bq + 2 * xq]
+    psubw         m1, m0
+    pmulhrsw      m1, %2
+    paddw         m0, m1
+    movu [dstq + 2 * xq], m0
 %else
     vpmovzxwd     m0, [aq + 2 * xq]
     MIX8x16        0, 1, [bq + 2 * xq], %2
@@ -205,11 +214,11 @@ SELECT_CODES 16
 %endmacro
 
 ; one weight for the whole row, 0 < weight < 2^15
-; %1: 8 or 16 bits per sample
+; %1: 8, 14 (16-bit samples below 2^14) or 16 bits per sample
 %macro BLEND_UNIFORM 1
 cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
                                                 x, t0, t1, t2
-%if %1 == 8
+%if %1 <= 14
     %define step 16
     mov          t0d, 32767
     cmp          t0d, weightd
@@ -255,7 +264,7 @@ cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
 %endmacro
 
 ; a soft edge: dst[x] = A and B mixed by the ramp's weight of codes[x]
-; %1: 8 or 16 bits per sample
+; %1: 8, 14 (16-bit samples below 2^14) or 16 bits per sample
 %macro BLEND_RAMP 1
 cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
                                              x, t0, t1, t2
@@ -264,7 +273,7 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     vpbroadcastw m10, [rampq + 4]
     vpbroadcastw m11, [rampq + 8]
     movd        xm14, [rampq + 16]
-%if %1 == 8
+%if %1 <= 14
     mova         m13, [pw_32767]
 %else
     mova         m12, [pd_16384]
@@ -314,9 +323,9 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     jge .tail
 .loop:
     RAMP16         2, [codesq + 2 * xq], 4
-%if %1 == 8
+%if %1 <= 14
     pminuw        m2, m13
-    MIX_VECTOR     8, m2
+    MIX_VECTOR    %1, m2
 %else
     vpmovzxwd     m3, xm2
     vextracti128 xm2, m2, 1
@@ -356,8 +365,10 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
 
 INIT_YMM avx2
 BLEND_UNIFORM 8
+BLEND_UNIFORM 14
 BLEND_UNIFORM 16
 BLEND_RAMP 8
+BLEND_RAMP 14
 BLEND_RAMP 16
 
 ; The threshold kernels: the switching codes of samples [start, end) of one

@@ -55,8 +55,10 @@ SELECT_CODES(16, sse2)
 SELECT_CODES(8, avx2)
 SELECT_CODES(16, avx2)
 BLEND_UNIFORM(8, avx2)
+BLEND_UNIFORM(14, avx2)
 BLEND_UNIFORM(16, avx2)
 BLEND_RAMP(8, avx2)
+BLEND_RAMP(14, avx2)
 BLEND_RAMP(16, avx2)
 
 av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
@@ -69,10 +71,15 @@ av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
         dsp->select_codes = depth > 8 ? ff_polaroverture_select_codes_16_sse2
                                       : ff_polaroverture_select_codes_8_sse2;
     if (EXTERNAL_AVX2_FAST(cpu_flags)) {
-        if (depth > 8) {
+        if (depth > 14) {
             dsp->select_codes  = ff_polaroverture_select_codes_16_avx2;
             dsp->blend_uniform = ff_polaroverture_blend_uniform_16_avx2;
             dsp->blend_ramp    = ff_polaroverture_blend_ramp_16_avx2;
+        } else if (depth > 8) {
+            /* the mix in 16-bit lanes: samples below 2^14 */
+            dsp->select_codes  = ff_polaroverture_select_codes_16_avx2;
+            dsp->blend_uniform = ff_polaroverture_blend_uniform_14_avx2;
+            dsp->blend_ramp    = ff_polaroverture_blend_ramp_14_avx2;
         } else {
             dsp->select_codes  = ff_polaroverture_select_codes_8_avx2;
             dsp->blend_uniform = ff_polaroverture_blend_uniform_8_avx2;

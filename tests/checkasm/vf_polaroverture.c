@@ -324,6 +324,9 @@ void checkasm_check_vf_polaroverture(void)
     check_polaroverture(8);
     report("polaroverture_8");
 
+    check_polaroverture(14);
+    report("polaroverture_14");
+
     check_polaroverture(16);
     report("polaroverture_16");
 }

@@ -54,7 +54,8 @@ done
 # the sources make each format natively, so no conversion (whose SIMD
 # differs) comes in between
 for fmt in yuv420p yuv444p12 gbrap16; do
-    for opts in "curve=rose3:x0=W/3:duration=0.5" "curve=cardioid:softness=0.3:invert=1:duration=0.5"; do
+    for opts in "curve=rose3:x0=W/3:duration=0.5" "curve=cardioid:softness=0.3:invert=1:duration=0.5" \
+                "transition=fade:duration=0.5"; do
         g="testsrc2=s=642x360:r=25:d=0.6,format=$fmt[a];color=c=0x3060a080:s=642x360:r=25:d=0.6,format=$fmt[b];[a][b]polaroverture=$opts"
         simd=$(md5_of 1 "$g")
         plain=$(ff -loglevel verbose -cpuflags 0 -filter_complex_threads 1 -filter_complex "$g" \
