@@ -164,14 +164,19 @@ INIT_YMM avx2
 SELECT_CODES 8
 SELECT_CODES 16
 
-; 8-bit mix of 16 samples: m%1 = a + pmulhrsw(b - a, w) as bytes in xm%1;
-; pmulhrsw rounds as the C reference does, and w = 2^15 - 1 stands in for
-; 2^15 exactly for every |b - a| <= 255. m%2 is clobbered.
+; the mix of 16 samples in words: m%1 = a + pmulhrsw(b - a, w), with b in
+; m%2 (clobbered); pmulhrsw rounds as the C reference does
+%macro MIX_WORDS 3 ; dst/a, b, weights
+    psubw        m%2, m%1
+    pmulhrsw     m%2, %3
+    paddw        m%1, m%2
+%endmacro
+
+; 8-bit mix of 16 samples: MIX_WORDS as bytes in xm%1; w = 2^15 - 1 stands
+; in for 2^15 exactly for every |b - a| <= 255. m%2 is clobbered.
 %macro MIX16x8 4 ; dst/a, tmp, b address, weights
     vpmovzxbw    m%2, %3
-    psubw        m%2, m%1
-    pmulhrsw     m%2, %4
-    paddw        m%1, m%2
+    MIX_WORDS     %1, %2, %4
     vextracti128 xm%2, m%1, 1
     packuswb     xm%1, xm%2
 %endmacro
@@ -202,9 +207,7 @@ SELECT_CODES 16
 %elif %1 == 14
     movu          m0, [aq + 2 * xq]
     movu          m1, [bq + 2 * xq]
-    psubw         m1, m0
-    pmulhrsw      m1, %2
-    paddw         m0, m1
+    MIX_WORDS      0, 1, %2
     movu [dstq + 2 * xq], m0
 %else
     vpmovzxwd     m0, [aq + 2 * xq]
@@ -300,14 +303,10 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     pminuw        m3, m13
     vpmovzxbw     m0, [aq + xq]
     vpmovzxbw     m1, [bq + xq]
-    psubw         m1, m0
-    pmulhrsw      m1, m2
-    paddw         m0, m1
+    MIX_WORDS      0, 1, m2
     vpmovzxbw     m5, [aq + xq + 16]
     vpmovzxbw     m6, [bq + xq + 16]
-    psubw         m6, m5
-    pmulhrsw      m6, m3
-    paddw         m5, m6
+    MIX_WORDS      5, 6, m3
     ; packuswb works within 128-bit lanes: put the quarters back in order
     packuswb      m0, m5
     vpermq        m0, m0, q3120
