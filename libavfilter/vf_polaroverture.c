@@ -404,7 +404,6 @@ static void area_ranks(PolarOvertureContext *s, int jobs)
             count[c] += count[(size_t)j * PO_NB_CODES + c];
     ff_polaroverture_area_ranks(count, (size_t)s->masks[0].width *
                                        s->masks[0].height);
-    s->codes_ranked = 0;
 }
 
 /**
@@ -575,6 +574,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     if (job.area_count) /* area_scratch holds area_jobs slices' counts */
         mask_jobs = FFMIN(mask_jobs, s->area_jobs);
     ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
+    s->codes_ranked = 0;
     /* the map is as large as a mask at 1080p: not kept */
     ff_polaroverture_spin_free(&spin);
     s->curve_tab_valid = 1;
