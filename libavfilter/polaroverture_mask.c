@@ -198,7 +198,7 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
 
 /* the reveal times of a direction at the map's columns, r / R = col[j],
  * into out[j] for j <= PO_SPIN_RHOS + 1, from the direction's reach[4 n] */
-static void spin_invert(float *out, const float *reach, const double *col)
+static void spin_invert(uint16_t *out, const float *reach, const double *col)
 {
     int j = 1;
 
@@ -211,16 +211,19 @@ static void spin_invert(float *out, const float *reach, const double *col)
         double inv_rise;
         if (!(col[j] <= r1))
             continue;
-        inv_rise = 1.0 / (r1 - r0);   /* the rise in float */
+        /* the rise in float; the time in units of PO_REVEAL_ONE, rounded */
+        inv_rise = (double)PO_REVEAL_ONE / PO_SPIN_STEPS / (r1 - r0);
         do {
-            out[j] = (n - 1 + (col[j] - r0) * inv_rise) / PO_SPIN_STEPS;
+            double t = (n - 1) * ((double)PO_REVEAL_ONE / PO_SPIN_STEPS) +
+                       (col[j] - r0) * inv_rise;
+            out[j] = FFMIN((int)(t + 0.5), PO_REVEAL_ONE);
             j++;
         } while (col[j] <= r1);
         if (j > PO_SPIN_RHOS)
             break;
     }
     for (; j <= PO_SPIN_RHOS; j++)
-        out[j] = INFINITY;
+        out[j] = PO_REVEAL_NEVER;
     out[PO_SPIN_RHOS + 1] = out[PO_SPIN_RHOS];
 }
 
@@ -262,15 +265,15 @@ void ff_polaroverture_spin_wrap(POSpinMap *sm)
     /* diamond angle 4 is 0 again */
     memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * PO_SPIN_STRIDE, sm->reveal,
            2 * PO_SPIN_STRIDE * sizeof(*sm->reveal));
-    /* spin_invert() writes finite times, then +inf: a bisection a row */
+    /* spin_invert() writes finite times, then never: a bisection a row */
     sm->finite_cols = PO_SPIN_STRIDE;
     for (int i = 0; i < PO_SPIN_THETAS + 2; i++) {
-        const float *row = sm->reveal + (size_t)i * PO_SPIN_STRIDE;
+        const uint16_t *row = sm->reveal + (size_t)i * PO_SPIN_STRIDE;
         int lo = 0, hi = sm->finite_cols;
 
         while (lo < hi) {
             int mid = lo + (hi - lo) / 2;
-            if (isfinite(row[mid]))
+            if (row[mid] != PO_REVEAL_NEVER)
                 lo = mid + 1;
             else
                 hi = mid;
@@ -451,8 +454,8 @@ static void tile_range_c(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
                     PO_TILE_W);
 }
 
-#define CODES_C(name, threshold, code)                                      \
-static void codes_##name##_c(uint16_t *codes, const float *table,           \
+#define CODES_C(name, type, threshold, code)                                \
+static void codes_##name##_c(uint16_t *codes, const type *table,            \
                              const POCodeRow *row, ptrdiff_t start,         \
                              ptrdiff_t end)                                 \
 {                                                                           \
@@ -464,10 +467,10 @@ static void codes_##name##_c(uint16_t *codes, const float *table,           \
 #define REVEAL      ff_polaroverture_row_reveal
 #define LINEAR      ff_polaroverture_code_linear
 #define SPREAD      ff_polaroverture_code_spread
-CODES_C(linear,      THRESHOLD, LINEAR)
-CODES_C(spread,      THRESHOLD, SPREAD)
-CODES_C(spin_linear, REVEAL,    LINEAR)
-CODES_C(spin_spread, REVEAL,    SPREAD)
+CODES_C(linear,      float,    THRESHOLD, LINEAR)
+CODES_C(spread,      float,    THRESHOLD, SPREAD)
+CODES_C(spin_linear, uint16_t, REVEAL,    LINEAR)
+CODES_C(spin_spread, uint16_t, REVEAL,    SPREAD)
 
 av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
 {
@@ -517,16 +520,20 @@ static void mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
                       const POMaskDSPContext *dsp, enum POCodeMap map,
                       int y0, int y1)
 {
-    const float *table = pp->spin ? pp->spin->reveal : curve->rdir;
-    void (*kernel)(uint16_t *codes, const float *table, const POCodeRow *row,
+    void (*kernel)(uint16_t *codes, const float *rdir, const POCodeRow *row,
                    ptrdiff_t start, ptrdiff_t end);
+    void (*spin_kernel)(uint16_t *codes, const uint16_t *reveal,
+                        const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
     POCodeRow row[PO_TILE_H][2];
     int split[PO_TILE_H];
 
-    if (map == PO_CODES_SPREAD)
-        kernel = pp->spin ? dsp->codes_spin_spread : dsp->codes_spread;
-    else
-        kernel = pp->spin ? dsp->codes_spin_linear : dsp->codes_linear;
+    if (map == PO_CODES_SPREAD) {
+        kernel      = dsp->codes_spread;
+        spin_kernel = dsp->codes_spin_spread;
+    } else {
+        kernel      = dsp->codes_linear;
+        spin_kernel = dsp->codes_spin_linear;
+    }
     for (int y = y0; y < y1; y++)
         code_rows(row[y - y0], &split[y - y0], pp, m->width, y);
     for (int x0 = 0; x0 < m->width; x0 += PO_CODE_BLOCK) {
@@ -536,16 +543,19 @@ static void mask_rows(POMask *m, const POCurve *curve, const POPolarParams *pp,
             POCodeRow *r = row[y - y0];
             int mid = av_clip(split[y - y0], x0, x1);
 
-            if (pp->spin) {
-                r[0].finite = mid > x0 &&
-                              spin_segment_finite(r, pp->spin, x0, mid);
-                r[1].finite = mid < x1 &&
-                              spin_segment_finite(r + 1, pp->spin, mid, x1);
+            /* the samples left of the center, then the others */
+            for (int k = 0; k < 2; k++) {
+                int a = k ? mid : x0, b = k ? x1 : mid;
+
+                if (a >= b)
+                    continue;
+                if (pp->spin) {
+                    r[k].finite = spin_segment_finite(&r[k], pp->spin, a, b);
+                    spin_kernel(codes, pp->spin->reveal, &r[k], a, b);
+                } else {
+                    kernel(codes, curve->rdir, &r[k], a, b);
+                }
             }
-            if (mid > x0)
-                kernel(codes, table, r, x0, mid);
-            if (mid < x1)
-                kernel(codes, table, r + 1, mid, x1);
         }
     }
 }

@@ -111,13 +111,24 @@ typedef struct POCurve {
 /** a row of the spin map: every r / R, the last one again */
 #define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 2)
 
+/**
+ * The map holds reveal times p in [0, 1] as round(p * PO_REVEAL_ONE), in 16
+ * bits: half the memory of floats, and the memory is what a turning curve's
+ * build pays (the map's first touch, its cache misses). The rounding errs by
+ * at most a quarter of a code step (1 / PO_CODE_ONE).
+ */
+#define PO_REVEAL_ONE   65534
+/** reveal time of a sample the turning curve never reaches */
+#define PO_REVEAL_NEVER 65535
+
 typedef struct POSpinMap {
     /**
      * PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
-     * first two), of PO_SPIN_STRIDE reveal times, +inf for never, at r / R
-     * = rho_max j / PO_SPIN_RHOS (the last repeats the one before)
+     * first two), of PO_SPIN_STRIDE reveal times, PO_REVEAL_NEVER for
+     * never, at r / R = rho_max j / PO_SPIN_RHOS (the last repeats the one
+     * before)
      */
-    float *reveal;
+    uint16_t *reveal;
     double rho_max;     ///< r / R of column PO_SPIN_RHOS
     /**
      * the fewest leading finite entries of a row: a row is finite up to the
@@ -236,27 +247,36 @@ ff_polaroverture_row_threshold(const float *rdir, const POCodeRow *row,
                                                        u - (float)iu);
 }
 
+/** A time of the spin map in units of 1 / PO_REVEAL_ONE, +inf for never. */
+static av_always_inline float ff_polaroverture_reveal_units(unsigned v)
+{
+    return v == PO_REVEAL_NEVER ? INFINITY : (float)v;
+}
+
 /**
  * Reveal time of sample x of a row under a turning curve: the map
- * interpolated in r, then between the two nearest directions.
+ * interpolated in r, then between the two nearest directions, then scaled.
  */
 static av_always_inline float
-ff_polaroverture_row_reveal(const float *reveal, const POCodeRow *row,
+ff_polaroverture_row_reveal(const uint16_t *reveal, const POCodeRow *row,
                             ptrdiff_t x)
 {
     float u, r = ff_polaroverture_row_polar(row, x, &u);
-    float w = r * row->rho_scale;
+    float w = r * row->rho_scale, frac;
     int iu = (int)u, iw;
-    const float *v;
+    const uint16_t *v;
 
     w = w < row->rho_last ? w : row->rho_last;
     iw = (int)w;
+    frac = w - (float)iw;
     v = reveal + (ptrdiff_t)(row->base + iu) * row->rho_stride + iw;
     return ff_polaroverture_lerp(
-               ff_polaroverture_lerp(v[0], v[1], w - (float)iw),
-               ff_polaroverture_lerp(v[row->rho_stride],
-                                     v[row->rho_stride + 1], w - (float)iw),
-               u - (float)iu);
+               ff_polaroverture_lerp(ff_polaroverture_reveal_units(v[0]),
+                                     ff_polaroverture_reveal_units(v[1]), frac),
+               ff_polaroverture_lerp(
+                   ff_polaroverture_reveal_units(v[row->rho_stride]),
+                   ff_polaroverture_reveal_units(v[row->rho_stride + 1]), frac),
+               u - (float)iu) * (1.0f / PO_REVEAL_ONE);
 }
 
 /** ceil(v) of 0 <= v < 2^31, without the libm call */
@@ -304,10 +324,10 @@ typedef struct POMaskDSPContext {
     void (*codes_spread)(uint16_t *codes, const float *rdir,
                          const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
     /** the same for a turning curve: T is ff_polaroverture_row_reveal() */
-    void (*codes_spin_linear)(uint16_t *codes, const float *reveal,
+    void (*codes_spin_linear)(uint16_t *codes, const uint16_t *reveal,
                               const POCodeRow *row, ptrdiff_t start,
                               ptrdiff_t end);
-    void (*codes_spin_spread)(uint16_t *codes, const float *reveal,
+    void (*codes_spin_spread)(uint16_t *codes, const uint16_t *reveal,
                               const POCodeRow *row, ptrdiff_t start,
                               ptrdiff_t end);
     /**

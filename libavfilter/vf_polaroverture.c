@@ -575,7 +575,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         mask_jobs = FFMIN(mask_jobs, s->area_jobs);
     ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
     s->codes_ranked = 0;
-    /* the map is as large as a mask at 1080p: not kept */
+    /* the map is half as large as a mask at 1080p: not kept */
     ff_polaroverture_spin_free(&spin);
     s->curve_tab_valid = 1;
     if (s->has_direction && s->transition == TRANSITION_POLAR &&

@@ -40,6 +40,7 @@ ps_8:     times 8 dd 8.0
 ps_inf:   times 8 dd 0x7f800000
 ps_code_one:      times 8 dd 32760.0   ; PO_CODE_ONE
 ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
+ps_reveal_unit:   times 8 dd 0x37800100 ; 1.0f / PO_REVEAL_ONE
 pdbl_0_5: times 4 dq 0.5
 pdbl_1:   times 4 dq 1.0
 
@@ -449,6 +450,54 @@ BLEND_RAMP 16
     vinsertf128  m%1, m%1, xm%2, 1
 %endmacro
 
+; m%1, m%2 = the 32 bits of the spin map at tableq and nextq at the offsets
+; of samples 0-7 at [rsp + offsets]: each holds a sample's reveal times at
+; its column and the next one, 16 bits each; m5, m6 clobbered
+%macro LOAD_WORD_PAIRS 2
+    LOAD_WORD_QUAD %1, %2, 0            ; samples 0-3
+    LOAD_WORD_QUAD  5,  6, 16           ; samples 4-7
+    vinserti128  m%1, m%1, xm5, 1
+    vinserti128  m%2, m%2, xm6, 1
+%endmacro
+
+; xm%1, xm%2 = the 32 bits at tableq, nextq of four samples' offsets at
+; [rsp + offsets + %3]
+%macro LOAD_WORD_QUAD 3
+    mov          t1d, [rsp + offsets + %3]
+    mov          t2d, [rsp + offsets + %3 + 4]
+    movd        xm%1, [tableq + 2 * t1q]
+    pinsrd      xm%1, [tableq + 2 * t2q], 1
+    movd        xm%2, [nextq + 2 * t1q]
+    pinsrd      xm%2, [nextq + 2 * t2q], 1
+    mov          t1d, [rsp + offsets + %3 + 8]
+    mov          t2d, [rsp + offsets + %3 + 12]
+    pinsrd      xm%1, [tableq + 2 * t1q], 2
+    pinsrd      xm%1, [tableq + 2 * t2q], 3
+    pinsrd      xm%2, [nextq + 2 * t1q], 2
+    pinsrd      xm%2, [nextq + 2 * t2q], 3
+%endmacro
+
+; the reveal times of the pairs of m1 (this direction) and m2 (the next
+; one) as floats, ff_polaroverture_reveal_units(): m5, m1 at the column and
+; the next one, m4, m3 those of the next direction; with %1, +inf for never
+; (m6 clobbered)
+%macro REVEAL_UNITS 0-1
+    psrld         m3, m2, 16
+    pand          m4, m2, [pd_65535]
+    pand          m5, m1, [pd_65535]
+    psrld         m1, 16
+%rep 4
+%if %0
+    pcmpeqd       m6, m5, [pd_65535]
+%endif
+    cvtdq2ps      m5, m5
+%if %0
+    vblendvps     m5, m5, [ps_inf], m6
+%endif
+    SWAP           5, 1, 4, 3           ; the next of the four
+%endrep
+%endmacro
+
 ; %1: curve or spin, %2: linear or spread
 %macro THRESHOLD_CODES 2
 %ifidn %1, curve
@@ -464,7 +513,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     vpbroadcastd  m1, [rowq + 44]
     movu [rsp + 2 * mmsize], m1         ; the map's row length
     movsxd       t0q, dword [rowq + 44]
-    lea        nextq, [tableq + 4 * t0q] ; the next direction's row
+    lea        nextq, [tableq + 2 * t0q] ; the next direction's row
     vbroadcastss  m1, [rowq + 40]
     movu [rsp + 3 * mmsize], m1         ; the last column
 %endif
@@ -505,31 +554,20 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     paddd         m4, m5
     movu [rsp + 4 * mmsize], m3         ; frac of the direction
     movu [rsp + offsets], m4
-    LOAD_PAIRS     1, 5, 0, tableq      ; this direction
-    LOAD_PAIRS     2, 5, 2, tableq
-    LOAD_PAIRS     3, 5, 0, nextq       ; the next one
-    LOAD_PAIRS     4, 5, 2, nextq
-    ; within each 128-bit lane: the column's values, then the next
-    ; column's, of samples 0-3 and 4-7, of this direction and the next
-    shufps        m5, m1, m2, q2020
-    shufps        m1, m1, m2, q3131
-    shufps        m2, m3, m4, q2020
-    shufps        m3, m3, m4, q3131
-    SWAP           2, 4
-    ; where all four are finite (most vectors: never is the map's tail),
-    ; the lerps are plain: their sum is then finite, but not otherwise;
-    ; POCodeRow.finite says so for the whole segment (builds 4-7% faster)
+    LOAD_WORD_PAIRS 1, 2                ; this direction, the next one
+    ; where none of the four is never (most vectors: never is the map's
+    ; tail), the lerps are plain; POCodeRow.finite says so for the whole
+    ; segment (builds 4-7% faster)
     cmp    dword [rowq + 48], 0
     jne .plain
-    addps         m2, m5, m1
-    addps         m2, m4
-    addps         m2, m3
-    andps         m2, [pd_abs]
-    vcmpps        m2, m2, [ps_inf], 1
-    vmovmskps    t0d, m2
-    cmp          t0d, 0xff
-    jne .nonfinite
+    pcmpeqw       m6, m6
+    pcmpeqw       m5, m1, m6
+    pcmpeqw       m6, m2
+    por           m5, m6
+    ptest         m5, m5
+    jnz .nonfinite
 .plain:
+    REVEAL_UNITS
     subps         m1, m5
     mulps         m1, m0
     addps         m5, m1                ; v0 + (v1 - v0) frac, as in LERP
@@ -542,12 +580,13 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     addps         m5, m4
     jmp .reveal
 .nonfinite:
+    REVEAL_UNITS   never
     LERP           5, 1, 0, 2, 6        ; this direction's reveal time
     LERP           4, 3, 0, 2, 6        ; the next direction's
     movu          m3, [rsp + 4 * mmsize]
     LERP           5, 4, 3, 1, 2
 .reveal:
-    mova          m0, m5                ; T, the reveal time
+    mulps         m0, m5, [ps_reveal_unit] ; T, the reveal time
     pcmpeqd       m2, m2
 %endif
     ; the code of T, PO_CODE_NEVER where m2 or the range test is false

@@ -89,15 +89,15 @@ av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
 #endif
 }
 
-#define THRESHOLD_CODES(name)                                               \
-void ff_polaroverture_codes_##name##_avx2(uint16_t *codes, const float *table,\
+#define THRESHOLD_CODES(name, type)                                         \
+void ff_polaroverture_codes_##name##_avx2(uint16_t *codes, const type *table, \
                                           const POCodeRow *row,              \
                                           ptrdiff_t start, ptrdiff_t end);
 
-THRESHOLD_CODES(linear)
-THRESHOLD_CODES(spread)
-THRESHOLD_CODES(spin_linear)
-THRESHOLD_CODES(spin_spread)
+THRESHOLD_CODES(linear,      float)
+THRESHOLD_CODES(spread,      float)
+THRESHOLD_CODES(spin_linear, uint16_t)
+THRESHOLD_CODES(spin_spread, uint16_t)
 
 void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,

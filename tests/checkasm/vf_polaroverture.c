@@ -158,11 +158,11 @@ static void randomize_curve(float *dir)
 #define SPIN_STRIDE  (SPIN_RHOS + 2)
 #define SPIN_SIZE    ((4 * SPIN_QUARTER + 2) * SPIN_STRIDE)
 
-static void randomize_reveal(float *reveal, int finite)
+static void randomize_reveal(uint16_t *reveal, int finite)
 {
     for (int i = 0; i < SPIN_SIZE; i++)
-        reveal[i] = finite || rnd() % 16 ? (rnd() & 0xFFFFFF) / (float)(1 << 24)
-                                         : INFINITY;
+        reveal[i] = finite || rnd() % 16 ? rnd() % (PO_REVEAL_ONE + 1)
+                                         : PO_REVEAL_NEVER;
 }
 
 /* a row segment as the mask builder makes them, and odd ones: the center
@@ -192,56 +192,54 @@ static void randomize_code_row(POCodeRow *row, int i, int spin)
     row->finite     = 0;
 }
 
+/* a threshold kernel against its C reference on tables[0] and, where i & 8,
+ * tables[1], in whole rows and segments starting and ending anywhere */
+#define CHECK_CODES(kernel, name, type, spin, tables)                       \
+    if (check_func(kernel, "polaroverture_codes_%s", name)) {               \
+        declare_func(void, uint16_t *codes, const type *table,              \
+                     const POCodeRow *row, ptrdiff_t start, ptrdiff_t end); \
+                                                                            \
+        for (int i = 0; i < 32; i++) {                                      \
+            int start = i < 4 ? 0 : rnd() % MAX_WIDTH;                      \
+            int end   = i < 4 ? MAX_WIDTH                                   \
+                              : start + 1 + rnd() % (MAX_WIDTH - start);    \
+            const type *table = tables[!!(i & 8)];                          \
+                                                                            \
+            randomize_code_row(&row, i, spin);                              \
+            /* the map without never may say so (POCodeRow.finite) */       \
+            row.finite = spin && (i & 8) && (i & 16);                       \
+            memset(codes_ref, 0x5A, SAMPLES * sizeof(*codes_ref));          \
+            memset(codes_new, 0x5A, SAMPLES * sizeof(*codes_new));          \
+            call_ref(codes_ref, table, &row, start, end);                   \
+            call_new(codes_new, table, &row, start, end);                   \
+            if (memcmp(codes_ref, codes_new, SAMPLES * sizeof(*codes_ref))) \
+                fail();                                                     \
+        }                                                                   \
+        row.finite = 0;                                                     \
+        bench_new(codes_new, tables[0], &row, 0, MAX_WIDTH);                \
+    }
+
 static void check_thresholds(void)
 {
-    static float dir[PO_CURVE_STEPS + 2], reveal[SPIN_SIZE];
-    /* a map without never, whose segments may say so (POCodeRow.finite) */
-    static float finite_reveal[SPIN_SIZE];
+    static float dir[PO_CURVE_STEPS + 2];
+    /* a map with never and one without */
+    static uint16_t reveal[SPIN_SIZE], finite_reveal[SPIN_SIZE];
+    const float *const dirs[2] = { dir, dir };
+    const uint16_t *const maps[2] = { reveal, finite_reveal };
     LOCAL_ALIGNED_32(uint16_t, codes_ref, [SAMPLES]);
     LOCAL_ALIGNED_32(uint16_t, codes_new, [SAMPLES]);
     POMaskDSPContext dsp;
     POCodeRow row;
-    static const char *const names[] = {
-        "linear", "spread", "spin_linear", "spin_spread"
-    };
 
     ff_polaroverture_mask_dsp_init(&dsp);
     randomize_curve(dir);
     randomize_reveal(reveal, 0);
     randomize_reveal(finite_reveal, 1);
 
-    for (int k = 0; k < 4; k++) {
-        void (*const kernels[])(uint16_t *, const float *, const POCodeRow *,
-                                ptrdiff_t, ptrdiff_t) = {
-            dsp.codes_linear, dsp.codes_spread,
-            dsp.codes_spin_linear, dsp.codes_spin_spread,
-        };
-        const float *table;
-
-        if (!check_func(kernels[k], "polaroverture_codes_%s", names[k]))
-            continue;
-        declare_func(void, uint16_t *codes, const float *table,
-                     const POCodeRow *row, ptrdiff_t start, ptrdiff_t end);
-        for (int i = 0; i < 32; i++) {
-            /* whole rows, and segments starting and ending anywhere */
-            int start = i < 4 ? 0 : rnd() % MAX_WIDTH;
-            int end   = i < 4 ? MAX_WIDTH
-                                : start + 1 + rnd() % (MAX_WIDTH - start);
-
-            randomize_code_row(&row, i, k >= 2);
-            table = k < 2 ? dir : i & 8 ? finite_reveal : reveal;
-            if (table == finite_reveal)
-                row.finite = i & 16;
-            memset(codes_ref, 0x5A, SAMPLES * sizeof(*codes_ref));
-            memset(codes_new, 0x5A, SAMPLES * sizeof(*codes_new));
-            call_ref(codes_ref, table, &row, start, end);
-            call_new(codes_new, table, &row, start, end);
-            if (memcmp(codes_ref, codes_new, SAMPLES * sizeof(*codes_ref)))
-                fail();
-        }
-        row.finite = 0;
-        bench_new(codes_new, k < 2 ? dir : reveal, &row, 0, MAX_WIDTH);
-    }
+    CHECK_CODES(dsp.codes_linear,      "linear",      float,    0, dirs)
+    CHECK_CODES(dsp.codes_spread,      "spread",      float,    0, dirs)
+    CHECK_CODES(dsp.codes_spin_linear, "spin_linear", uint16_t, 1, maps)
+    CHECK_CODES(dsp.codes_spin_spread, "spin_spread", uint16_t, 1, maps)
 
     if (check_func(dsp.tile_range, "polaroverture_tile_range")) {
         declare_func(void, uint16_t *lo, uint16_t *hi, const uint16_t *codes,
