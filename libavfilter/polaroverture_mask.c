@@ -200,6 +200,8 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
  * into out[j] for j <= PO_SPIN_RHOS + 1, from the direction's reach[4 n] */
 static void spin_invert(uint16_t *out, const float *reach, const double *col)
 {
+    /* a step of p in units of PO_REVEAL_ONE */
+    const double per_step = (double)PO_REVEAL_ONE / PO_SPIN_STEPS;
     int j = 1;
 
     /* each step gives the reveal times of the columns whose rho it reaches
@@ -211,11 +213,9 @@ static void spin_invert(uint16_t *out, const float *reach, const double *col)
         double inv_rise;
         if (!(col[j] <= r1))
             continue;
-        /* the rise in float; the time in units of PO_REVEAL_ONE, rounded */
-        inv_rise = (double)PO_REVEAL_ONE / PO_SPIN_STEPS / (r1 - r0);
+        inv_rise = per_step / (r1 - r0);   /* the rise in float */
         do {
-            double t = (n - 1) * ((double)PO_REVEAL_ONE / PO_SPIN_STEPS) +
-                       (col[j] - r0) * inv_rise;
+            double t = (n - 1) * per_step + (col[j] - r0) * inv_rise;
             out[j] = FFMIN((int)(t + 0.5), PO_REVEAL_ONE);
             j++;
         } while (col[j] <= r1);

@@ -557,7 +557,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     LOAD_WORD_PAIRS 1, 2                ; this direction, the next one
     ; where none of the four is never (most vectors: never is the map's
     ; tail), the lerps are plain; POCodeRow.finite says so for the whole
-    ; segment (builds 4-7% faster)
+    ; segment (builds 4-7% faster, measured with the float map)
     cmp    dword [rowq + 48], 0
     jne .plain
     pcmpeqw       m6, m6
