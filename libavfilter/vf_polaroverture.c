@@ -107,6 +107,7 @@ typedef struct PolarOvertureContext {
     int has_direction;          ///< the curve is positive somewhere
     uint32_t *area_scratch;     ///< PO_NB_CODES counts per slice
     int area_jobs;
+    POSpinMap spin_map;         ///< a turning curve's reveal times
     /**
      * Area timing: the codes are the ranks. Until a soft edge needs them,
      * the codes stay as built and area_scratch[] holds each code's rank:
@@ -322,6 +323,7 @@ static av_cold void uninit(AVFilterContext *ctx)
     free_masks(s->masks);
     av_freep(&s->curve_tab);
     av_freep(&s->area_scratch);
+    ff_polaroverture_spin_free(&s->spin_map);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++) {
         av_freep(&s->tile_weight[i]);
         av_freep(&s->tile_run_end[i]);
@@ -485,7 +487,7 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         .half_angle = s->angle == PO_ANGLE_HALF,
     };
     POMask fresh[2] = { { 0 } };
-    POSpinMap spin = { NULL };
+    POSpinMap *spin = &s->spin_map;
     MaskJob job;
     int mask_jobs;
     enum POCodeMap codes = s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD
@@ -527,17 +529,19 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         /* the farthest sample, chroma included, is within a pixel of the
          * frame */
         double far = 0;
-        SpinJob job = { &spin, s->curve_tab, &s->mask_dsp, s->spin };
+        SpinJob job = { spin, s->curve_tab, &s->mask_dsp, s->spin };
 
         for (int c = 0; c < 4; c++)
             far = FFMAX(far, hypot((c & 1 ? w : -1) - pp.x0,
                                    (c & 2 ? h : -1) - pp.y0));
-        ret = ff_polaroverture_spin_alloc(&spin, far / pp.radius);
+        ret = ff_polaroverture_spin_alloc(spin, far / pp.radius);
         if (ret < 0)
             return ret;
         ff_filter_execute(ctx, spin_slice, &job, NULL, nb_jobs);
-        ff_polaroverture_spin_wrap(&spin);
-        pp.spin = &spin;
+        ff_polaroverture_spin_wrap(spin);
+        pp.spin = spin;
+    } else {
+        ff_polaroverture_spin_free(spin);
     }
     for (int i = 0; i < s->nb_masks; i++) {
         int mw = i ? AV_CEIL_RSHIFT(w, desc->log2_chroma_w) : w;
@@ -550,7 +554,6 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
             av_log(ctx, AV_LOG_ERROR,
                    "Cannot allocate the %dx%d mask: out of memory\n", mw, mh);
             free_masks(fresh);
-            ff_polaroverture_spin_free(&spin);
             return ret;
         }
     }
@@ -575,8 +578,6 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         mask_jobs = FFMIN(mask_jobs, s->area_jobs);
     ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
     s->codes_ranked = 0;
-    /* the map is half as large as a mask at 1080p: not kept */
-    ff_polaroverture_spin_free(&spin);
     s->curve_tab_valid = 1;
     if (s->has_direction && s->transition == TRANSITION_POLAR &&
         !switches_early(masks))
