@@ -196,35 +196,38 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
     return sm->reveal ? 0 : AVERROR(ENOMEM);
 }
 
-/* the reveal times of a direction at the map's columns, r / R = col[j],
- * into out[j] for j <= PO_SPIN_RHOS + 1, from the direction's reach[4 n] */
-static void spin_invert(uint16_t *out, const float *reach, const double *col)
+static void spin_invert_c(uint16_t *times, int *ends, const float *reach,
+                          const POSpinSteps *s)
 {
     /* a step of p in units of PO_REVEAL_ONE */
-    const double per_step = (double)PO_REVEAL_ONE / PO_SPIN_STEPS;
-    int j = 1;
+    const double per_step = (double)PO_REVEAL_ONE / s->steps;
+    /* r / R of each column; NaN after the last, which no step reaches */
+    double col[PO_SPIN_RHOS + 2];
 
-    /* each step gives the reveal times of the columns whose rho it reaches
-     * first, interpolated along the step; col[PO_SPIN_RHOS + 1] is NaN,
-     * which no step reaches */
-    out[0] = 0;
-    for (int n = 1; n <= PO_SPIN_STEPS; n++) {
-        float r0 = reach[4 * (n - 1)], r1 = reach[4 * n];
-        double inv_rise;
-        if (!(col[j] <= r1))
-            continue;
-        inv_rise = per_step / (r1 - r0);   /* the rise in float */
-        do {
-            double t = (n - 1) * per_step + (col[j] - r0) * inv_rise;
-            out[j] = FFMIN((int)(t + 0.5), PO_REVEAL_ONE);
-            j++;
-        } while (col[j] <= r1);
-        if (j > PO_SPIN_RHOS)
-            break;
+    for (int j = 0; j <= PO_SPIN_RHOS; j++)
+        col[j] = j * s->rho_step;
+    col[PO_SPIN_RHOS + 1] = NAN;
+    for (int k = 0; k < 4; k++) {
+        uint16_t *out = times + k * PO_SPIN_SCRATCH;
+        int j = 1;
+
+        /* each step gives the reveal times of the columns whose rho it
+         * reaches first, interpolated along the step */
+        out[0] = 0;
+        for (int n = 1; n <= s->steps && j <= PO_SPIN_RHOS; n++) {
+            float r0 = reach[4 * (n - 1) + k], r1 = reach[4 * n + k];
+            double inv_rise;
+            if (!(col[j] <= r1))
+                continue;
+            inv_rise = per_step / (r1 - r0);   /* the rise in float */
+            do {
+                double t = (n - 1) * per_step + (col[j] - r0) * inv_rise;
+                out[j] = FFMIN((int)(t + 0.5), PO_REVEAL_ONE);
+                j++;
+            } while (col[j] <= r1);
+        }
+        ends[k] = j;
     }
-    for (; j <= PO_SPIN_RHOS; j++)
-        out[j] = PO_REVEAL_NEVER;
-    out[PO_SPIN_RHOS + 1] = out[PO_SPIN_RHOS];
 }
 
 void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
@@ -238,15 +241,14 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
         .steps = PO_SPIN_STEPS,
         .size  = PO_CURVE_STEPS,
     };
-    const double rho_step = sm->rho_max / PO_SPIN_RHOS;
     float reach[4 * (PO_SPIN_STEPS + 1)];
-    double col[PO_SPIN_RHOS + 2];
+    uint16_t times[4 * PO_SPIN_SCRATCH];
+    int ends[4];
 
-    for (int j = 0; j <= PO_SPIN_RHOS; j++)
-        col[j] = j * rho_step;
-    col[PO_SPIN_RHOS + 1] = NAN;
+    steps.rho_step = sm->rho_max / PO_SPIN_RHOS;
+    steps.rhos     = PO_SPIN_RHOS;
     /* a direction that reaches the last column needs no further step */
-    steps.enough = col[PO_SPIN_RHOS];
+    steps.enough   = PO_SPIN_RHOS * steps.rho_step;
     /* how far the turning curve has reached by each step, four directions
      * at a time (the last ones of a slice repeated) */
     for (int i = i0; i < i1; i += 4) {
@@ -254,9 +256,15 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
             steps.u0[k] = (diamond_theta(4.0 * FFMIN(i + k, i1 - 1) /
                                          PO_SPIN_THETAS) + M_PI) * per_radian;
         dsp->spin_reach(reach, curve->theta, &steps);
-        for (int k = 0; k < FFMIN(4, i1 - i); k++)
-            spin_invert(sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE,
-                        reach + k, col);
+        dsp->spin_invert(times, ends, reach, &steps);
+        for (int k = 0; k < FFMIN(4, i1 - i); k++) {
+            uint16_t *row = sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE;
+
+            memcpy(row, times + k * PO_SPIN_SCRATCH, ends[k] * sizeof(*row));
+            for (int j = ends[k]; j <= PO_SPIN_RHOS; j++)
+                row[j] = PO_REVEAL_NEVER;
+            row[PO_SPIN_RHOS + 1] = row[PO_SPIN_RHOS];
+        }
     }
 }
 
@@ -480,6 +488,7 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
     dsp->codes_spin_spread = codes_spin_spread_c;
     dsp->tile_range        = tile_range_c;
     dsp->spin_reach        = spin_reach_c;
+    dsp->spin_invert       = spin_invert_c;
 
 #if ARCH_X86 && HAVE_X86ASM
     ff_polaroverture_mask_dsp_init_x86(dsp);

@@ -110,6 +110,11 @@ typedef struct POCurve {
 
 /** a row of the spin map: every r / R, the last one again */
 #define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 2)
+/**
+ * a row of POMaskDSPContext.spin_invert()'s times: a row of the map and the
+ * columns a SIMD store of four runs past its last one
+ */
+#define PO_SPIN_SCRATCH (PO_SPIN_RHOS + 8)
 
 /**
  * The map holds reveal times p in [0, 1] as round(p * PO_REVEAL_ONE), in 16
@@ -303,14 +308,20 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
 
 /**
  * A turning curve's steps in four directions at once.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 55.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 67.
  */
 typedef struct POSpinSteps {
     double u0[4];       ///< theta table positions of the directions at p = 0
     double turn;        ///< table positions the curve turns a step
     int steps;          ///< PO_SPIN_STEPS, a power of two
     int size;           ///< PO_CURVE_STEPS, the table's turn, a power of two
-    double enough;      ///< the reach after which further steps are not read
+    /**
+     * the reach after which further steps are not read: the map's last
+     * column, rhos * rho_step
+     */
+    double enough;
+    double rho_step;    ///< r / R from one column of the map to the next
+    int rhos;           ///< PO_SPIN_RHOS, the map's last column
 } POSpinSteps;
 
 typedef struct POMaskDSPContext {
@@ -345,6 +356,15 @@ typedef struct POMaskDSPContext {
      */
     void (*spin_reach)(float *reach, const float *theta,
                        const POSpinSteps *s);
+    /**
+     * The inverse of the four reaches: the reveal time of column j of
+     * direction k, the first p at which reach[4 n + k] >= j rho_step,
+     * interpolated along that step, round(p PO_REVEAL_ONE), in
+     * times[k PO_SPIN_SCRATCH + j] for j < ends[k]; no step reaches the
+     * columns from ends[k] to rhos. The times after ends[k] are scratch.
+     */
+    void (*spin_invert)(uint16_t *times, int *ends, const float *reach,
+                        const POSpinSteps *s);
 } POMaskDSPContext;
 
 /** The C kernels, or the CPU's SIMD ones. */
