@@ -43,6 +43,9 @@ ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
 ps_reveal_unit:   times 8 dd 0x37800100 ; 1.0f / PO_REVEAL_ONE
 pdbl_0_5: times 4 dq 0.5
 pdbl_1:   times 4 dq 1.0
+pdbl_reveal_one:  times 4 dq 65534.0  ; PO_REVEAL_ONE
+pd_reveal_one:    times 4 dd 65534
+pd_1:     times 4 dd 1
 
 SECTION .text
 
@@ -773,6 +776,138 @@ cglobal polaroverture_spin_reach, 3, 8, 16, 16, reach, theta, steps, n, last, \
     cmp           nq, lastq
     jle .loop
 .end:
+    RET
+
+; m%1 = the reveal times (int32) of columns xm15 of the four directions at
+; this step, as spin_invert_c() computes them; xm15 += 1
+%macro COLUMN_TIME 1
+    vcvtdq2pd    m%1, xm15
+    mulpd        m%1, m12               ; the column's r / R
+    subpd        m%1, m0
+    mulpd        m%1, m2
+    addpd        m%1, m3                ; t
+    addpd        m%1, [pdbl_0_5]
+    vcvttpd2dq  xm%1, m%1
+    pminsd      xm%1, [pd_reveal_one]
+    paddd       xm15, xm8
+%endmacro
+
+; spin_invert_c(), the four directions in lockstep, a step at a time: the
+; step reaches the columns before cnt (the quotient's floor, corrected by
+; the products the C version compares); where a direction has columns left
+; before cnt, the times of its next four are stored, and its next column
+; advances to cnt or by four, the step again after that. The stores past
+; cnt are the next step's to overwrite, or scratch (rows of times are
+; rhos + 8 apart, PO_SPIN_SCRATCH). No branch depends on one direction's
+; columns (the C version's mispredictions are most of its time), and the
+; next column depends on the one before only through a minimum.
+; xm14 = next column, m0 = r0, m2 = per_step / rise, m3 = (n - 1) per_step,
+; xm1 = cnt, m12 = rho_step, m11 = 1 / rho_step, xm9 = rhos + 1
+cglobal polaroverture_spin_invert, 4, 12, 16, 96, times, ends, reach, steps, \
+                                                 n, last, row1, row2, t0, t1, \
+                                                 t2, t3
+    mov        lastd, [stepsq + 40]
+    movd         xm0, lastd
+    vcvtdq2pd    xm0, xm0
+    movsd        xm1, [pdbl_reveal_one]
+    divsd        xm1, xm0
+    vbroadcastsd  m1, xm1
+    movu [rsp + 32], m1                 ; per_step
+    vbroadcastsd  m1, [stepsq + 48]
+    movu [rsp + 64], m1                 ; the last column's r / R
+    vbroadcastsd m12, [stepsq + 56]
+    movsd        xm1, [pdbl_1]
+    divsd        xm1, [stepsq + 56]
+    vbroadcastsd m11, xm1
+    movsxd     row1q, dword [stepsq + 64]
+    lea        row2q, [2 * row1q + 16]  ; the bytes of a row of times
+    inc        row1d
+    movd         xm9, row1d
+    vpbroadcastd xm9, xm9
+    lea        row1q, [timesq + row2q]
+    DEFINE_ARGS times, ends, reach, row3, n, last, row1, row2, t0, t1, t2, t3
+    lea        row3q, [row1q + 2 * row2q]
+    lea        row2q, [row1q + row2q]
+    xor          t0d, t0d
+    mov     [timesq], t0w               ; column 0: revealed at once
+    mov      [row1q], t0w
+    mov      [row2q], t0w
+    mov      [row3q], t0w
+    mova         xm8, [pd_1]
+    mova        xm14, xm8
+    mov           nd, 1
+.step:
+    movu         xm0, [reachq]
+    movu         xm1, [reachq + 16]
+    subps        xm2, xm1, xm0          ; the rise, in float
+    vcvtps2pd     m2, xm2
+    movu          m3, [rsp + 32]
+    divpd         m2, m3, m2
+    vcvtps2pd     m0, xm0
+    vcvtps2pd     m1, xm1
+    minpd         m1, [rsp + 64]        ; no column after the last
+    ; cnt: the quotient's floor f, then f + 1 and f + 2 where the columns
+    ; f and f + 1 are reached
+    mulpd         m4, m1, m11
+    vcvttpd2dq   xm4, m4
+    vcvtdq2pd     m5, xm4
+    mulpd         m5, m12
+    vcmppd        m5, m5, m1, 2
+    paddd        xm6, xm4, xm8
+    vcvtdq2pd     m7, xm6
+    mulpd         m7, m12
+    vcmppd        m7, m7, m1, 2
+    paddq         m5, m7
+    vextracti128 xm7, m5, 1
+    shufps       xm5, xm7, q2020
+    psubd        xm1, xm4, xm5
+    pminsd       xm1, xm9               ; cnt
+    lea          t0d, [nq - 1]
+    cvtsi2sd     xm3, t0d
+    mulsd        xm3, [rsp + 32]
+    vbroadcastsd  m3, xm3
+    pcmpgtd      xm4, xm1, xm14
+    movmskps     t0d, xm4
+    test         t0d, t0d
+    jz .next
+.columns:
+    mova        xm15, xm14
+    COLUMN_TIME    4
+    COLUMN_TIME    5
+    COLUMN_TIME    6
+    COLUMN_TIME    7
+    ; each direction's four times as words, in one quadword
+    packusdw     xm4, xm5
+    packusdw     xm6, xm7
+    punpcklwd    xm5, xm4, xm6
+    punpckhwd    xm4, xm6
+    punpcklwd    xm6, xm5, xm4
+    punpckhwd    xm5, xm4
+    movu      [rsp], xm14
+    mov          t0d, [rsp]
+    mov          t1d, [rsp + 4]
+    mov          t2d, [rsp + 8]
+    mov          t3d, [rsp + 12]
+    movq [timesq + 2 * t0q], xm6
+    movhps [row1q + 2 * t1q], xm6
+    movq  [row2q + 2 * t2q], xm5
+    movhps [row3q + 2 * t3q], xm5
+    pminsd      xm14, xm1, xm15         ; (cnt grows with the steps)
+    pcmpgtd      xm4, xm1, xm14         ; more than four reached
+    movmskps     t0d, xm4
+    test         t0d, t0d
+    jnz .columns
+    pcmpeqd      xm4, xm14, xm9         ; every column reached
+    movmskps     t0d, xm4
+    cmp          t0d, 15
+    je .end
+.next:
+    add       reachq, 16
+    inc           nd
+    cmp           nd, lastd
+    jle .step
+.end:
+    movu     [endsq], xm14
     RET
 
 %endif ; ARCH_X86_64

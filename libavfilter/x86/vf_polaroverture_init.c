@@ -105,6 +105,9 @@ void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
 
 void ff_polaroverture_spin_reach_avx2(float *reach, const float *theta,
                                       const POSpinSteps *s);
+void ff_polaroverture_spin_invert_avx2(uint16_t *times, int *ends,
+                                       const float *reach,
+                                       const POSpinSteps *s);
 
 av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
 {
@@ -118,6 +121,7 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx2;
         dsp->tile_range        = ff_polaroverture_tile_range_avx2;
         dsp->spin_reach        = ff_polaroverture_spin_reach_avx2;
+        dsp->spin_invert       = ff_polaroverture_spin_invert_avx2;
     }
 #endif
 }

@@ -313,10 +313,66 @@ static void check_spin_reach(void)
     bench_new(reach_new, theta, &steps);
 }
 
+/*
+ * The reveal times of four random reaches: running maxima of steps of every
+ * size, none to many columns at once, up to the step at which all four reach
+ * the last column (the steps after it are not read) or to the end
+ */
+static void check_spin_invert(void)
+{
+    enum { REACH = 4 * (PO_SPIN_STEPS + 1) };
+    LOCAL_ALIGNED_32(float, reach, [REACH]);
+    uint16_t times_ref[4 * PO_SPIN_SCRATCH], times_new[4 * PO_SPIN_SCRATCH];
+    int ends_ref[4], ends_new[4];
+    POMaskDSPContext dsp;
+    POSpinSteps steps = { .steps = PO_SPIN_STEPS, .rhos = PO_SPIN_RHOS };
+
+    ff_polaroverture_mask_dsp_init(&dsp);
+    if (!check_func(dsp.spin_invert, "polaroverture_spin_invert"))
+        return;
+    declare_func(void, uint16_t *times, int *ends, const float *reach,
+                 const POSpinSteps *s);
+    for (int i = 0; i < 32; i++) {
+        steps.rho_step = (1 + rnd() % 1000) / (256.0 * PO_SPIN_RHOS);
+        steps.enough   = PO_SPIN_RHOS * steps.rho_step;
+        memset(reach, 0x5A, REACH * sizeof(*reach));
+        for (int k = 0; k < 4; k++)
+            reach[k] = 0;
+        for (int n = 1; n <= PO_SPIN_STEPS; n++) {
+            int done = 0;
+            for (int k = 0; k < 4; k++) {
+                /* mostly a column or two a step, at times none or many */
+                unsigned kind = rnd() % 16;
+                double rise = kind < 4 ? 0 :
+                              kind < 15 ? (rnd() % 4096) / 1024.0 :
+                                          (rnd() % 65536) / 256.0;
+                reach[4 * n + k] = reach[4 * (n - 1) + k] +
+                                   rise * steps.rho_step * (i & 1 ? 1 : 0.5);
+                done += reach[4 * n + k] >= steps.enough;
+            }
+            if (done == 4)
+                break;
+        }
+        memset(times_ref, 0, sizeof(times_ref));
+        memset(times_new, 0, sizeof(times_new));
+        call_ref(times_ref, ends_ref, reach, &steps);
+        call_new(times_new, ends_new, reach, &steps);
+        for (int k = 0; k < 4; k++) {
+            if (ends_ref[k] != ends_new[k] ||
+                memcmp(times_ref + k * PO_SPIN_SCRATCH,
+                       times_new + k * PO_SPIN_SCRATCH,
+                       ends_ref[k] * sizeof(*times_ref)))
+                fail();
+        }
+    }
+    bench_new(times_new, ends_new, reach, &steps);
+}
+
 void checkasm_check_vf_polaroverture(void)
 {
     check_thresholds();
     check_spin_reach();
+    check_spin_invert();
     report("polaroverture_codes");
 
     check_polaroverture(8);
