@@ -25,22 +25,24 @@
 
 %include "libavutil/x86/x86util.asm"
 
-SECTION_RODATA 32
+SECTION_RODATA 64
 
+; 16 lanes where the AVX-512 kernels read them
+pd_65535: times 16 dd 65535
+pd_0to15: dd 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15
+pd_abs:   times 16 dd 0x7fffffff
+ps_0:     times 16 dd 0.0
+ps_0_5:   times 16 dd 0.5
+ps_1:     times 16 dd 1.0
+ps_2:     times 16 dd 2.0
+ps_8:     times 16 dd 8.0
+ps_16:    times 16 dd 16.0
+ps_inf:   times 16 dd 0x7f800000
+ps_code_one:      times 16 dd 32760.0  ; PO_CODE_ONE
+ps_code_spread:   times 16 dd 65534.0  ; PO_CODE_NEVER - 1
+ps_reveal_unit:   times 16 dd 0x37800100 ; 1.0f / PO_REVEAL_ONE
 pd_16384: times 8 dd 16384
 pw_32767: times 16 dw 32767
-pd_65535: times 8 dd 65535
-pd_0to7:  dd 0, 1, 2, 3, 4, 5, 6, 7
-pd_abs:   times 8 dd 0x7fffffff
-ps_0:     times 8 dd 0.0
-ps_0_5:   times 8 dd 0.5
-ps_1:     times 8 dd 1.0
-ps_2:     times 8 dd 2.0
-ps_8:     times 8 dd 8.0
-ps_inf:   times 8 dd 0x7f800000
-ps_code_one:      times 8 dd 32760.0   ; PO_CODE_ONE
-ps_code_spread:   times 8 dd 65534.0   ; PO_CODE_NEVER - 1
-ps_reveal_unit:   times 8 dd 0x37800100 ; 1.0f / PO_REVEAL_ONE
 pdbl_0_5: times 4 dq 0.5
 pdbl_1:   times 4 dq 1.0
 pdbl_reveal_one:  times 4 dq 65534.0  ; PO_REVEAL_ONE
@@ -402,7 +404,7 @@ BLEND_RAMP 16
     vpbroadcastd  m7, [rowq + 28]
     movd        xm15, startd
     vpbroadcastd m15, xm15
-    paddd        m15, [pd_0to7]
+    paddd        m15, [pd_0to15]
     cvtdq2ps     m15, m15               ; exact below 2^24
 %endmacro
 
@@ -421,7 +423,11 @@ BLEND_RAMP 16
     divps        m%2, m2
     ; 0 / 0 at the center is NaN, which maxps replaces by its second operand
     maxps        m%2, [ps_0]            ; u
+%if mmsize == 64
+    addps        m15, [ps_16]
+%else
     addps        m15, [ps_8]
+%endif
 %endmacro
 
 ; ff_polaroverture_lerp(m%1, m%2, m%3) into m%1; m%2, m%4, m%5 clobbered
@@ -429,12 +435,21 @@ BLEND_RAMP 16
     subps        m%4, m%2, m%1
     mulps        m%4, m%3
     addps        m%4, m%1               ; v0 + (v1 - v0) frac
+%if cpuflag(avx512)
+    vcmpps        k1, m%3, [ps_0_5], 1  ; frac < 0.5
+    vblendmps    m%5 {k1}, m%2, m%1     ; the nearest
+    subps        m%1, m%1
+    subps        m%2, m%2
+    vcmpps        k1, m%1, m%2, 7       ; both finite: v - v is not NaN
+    vblendmps    m%1 {k1}, m%5, m%4
+%else
     vcmpps       m%5, m%3, [ps_0_5], 1  ; frac < 0.5
     vblendvps    m%5, m%2, m%1, m%5     ; the nearest
     subps        m%1, m%1
     subps        m%2, m%2
     vcmpps       m%1, m%1, m%2, 7       ; both finite: v - v is not NaN
     vblendvps    m%1, m%5, m%4, m%1
+%endif
 %endmacro
 
 ; m%1 = the pairs of floats of the table at %4 at the offsets of samples %3,
@@ -454,13 +469,17 @@ BLEND_RAMP 16
 %endmacro
 
 ; m%1, m%2 = the 32 bits of the spin map at tableq and nextq at the offsets
-; of samples 0-7 at [rsp + offsets]: each holds a sample's reveal times at
-; its column and the next one, 16 bits each; m5, m6 clobbered
+; of the vector's samples at [rsp + offsets]: each holds a sample's reveal
+; times at its column and the next one, 16 bits each; m5, m6 clobbered
 %macro LOAD_WORD_PAIRS 2
     LOAD_WORD_QUAD %1, %2, 0            ; samples 0-3
-    LOAD_WORD_QUAD  5,  6, 16           ; samples 4-7
-    vinserti128  m%1, m%1, xm5, 1
-    vinserti128  m%2, m%2, xm6, 1
+%assign %%quad 1
+%rep mmsize / 16 - 1
+    LOAD_WORD_QUAD  5,  6, 16 * %%quad  ; the next four
+    vinserti128  m%1, m%1, xm5, %%quad
+    vinserti128  m%2, m%2, xm6, %%quad
+%assign %%quad %%quad + 1
+%endrep
 %endmacro
 
 ; xm%1, xm%2 = the 32 bits at tableq, nextq of four samples' offsets at
@@ -490,12 +509,16 @@ BLEND_RAMP 16
     pand          m5, m1, [pd_65535]
     psrld         m1, 16
 %rep 4
-%if %0
-    pcmpeqd       m6, m5, [pd_65535]
-%endif
+%if %0 && cpuflag(avx512)
+    vpcmpeqd      k1, m5, [pd_65535]
     cvtdq2ps      m5, m5
-%if %0
+    vmovups       m5 {k1}, [ps_inf]
+%elif %0
+    pcmpeqd       m6, m5, [pd_65535]
+    cvtdq2ps      m5, m5
     vblendvps     m5, m5, [ps_inf], m6
+%else
+    cvtdq2ps      m5, m5
 %endif
     SWAP           5, 1, 4, 3           ; the next of the four
 %endrep
@@ -563,11 +586,18 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     ; segment (builds 4-7% faster, measured with the float map)
     cmp    dword [rowq + 48], 0
     jne .plain
+%if cpuflag(avx512)
+    vpternlogd    m6, m6, m6, 0xff
+    vpcmpeqw      k1, m1, m6
+    vpcmpeqw      k2, m2, m6
+    kortestd      k1, k2
+%else
     pcmpeqw       m6, m6
     pcmpeqw       m5, m1, m6
     pcmpeqw       m6, m2
     por           m5, m6
     ptest         m5, m5
+%endif
     jnz .nonfinite
 .plain:
     REVEAL_UNITS
@@ -590,18 +620,34 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     LERP           5, 4, 3, 1, 2
 .reveal:
     mulps         m0, m5, [ps_reveal_unit] ; T, the reveal time
+%if notcpuflag(avx512)
     pcmpeqd       m2, m2
 %endif
+%endif
     ; the code of T, PO_CODE_NEVER where m2 or the range test is false
+%if cpuflag(avx512)
+    %define in_range k1
+%else
+    %define in_range m3
+%endif
 %ifidn %2, linear
-    vcmpps        m3, m0, [ps_2], 2     ; T <= 2, false for NaN
+    vcmpps  in_range, m0, [ps_2], 2     ; T <= 2, false for NaN
     mulps         m0, [ps_code_one]
 %else
-    vcmpps        m3, m0, [ps_inf], 1   ; T < inf, false for NaN
+    vcmpps  in_range, m0, [ps_inf], 1   ; T < inf, false for NaN
     addps         m1, m0, [ps_1]
     divps         m0, m1
     mulps         m0, [ps_code_spread]
 %endif
+%if cpuflag(avx512)
+    ; (a turning curve's m2 is all true)
+    vrndscaleps   m0, m0, 2             ; ceil
+    cvttps2dq     m0, m0
+    mova          m1, [pd_65535]
+    vpblendmd     m1 {k1}, m1, m0
+    vpmovusdw    ym0, m1
+    %define codes_words ym0
+%else
     andps         m2, m3
     roundps       m0, m0, 2             ; ceil
     cvttps2dq     m0, m0
@@ -609,21 +655,28 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     vblendvps     m0, m1, m0, m2
     vextracti128 xm1, m0, 1
     packusdw     xm0, xm1
-    lea          t0q, [xq + 8]
+    %define codes_words xm0
+%endif
+    lea          t0q, [xq + mmsize / 4]
     cmp          t0q, endq
     jg .last
-    movu [codesq + 2 * xq], xm0
+    movu [codesq + 2 * xq], codes_words
     mov           xq, t0q
     cmp           xq, endq
     jl .loop
     RET
 .last:
-    movd         t0d, xm0
-    mov [codesq + 2 * xq], t0w
-    psrldq       xm0, 2
+    ; the row's last samples, one by one (the row constants at [rsp] are
+    ; no longer needed)
+    movu      [rsp], codes_words
+    xor          t0d, t0d
+.tail:
+    mov          t1d, [rsp + 2 * t0q]
+    mov [codesq + 2 * xq], t1w
+    inc          t0d
     inc           xq
     cmp           xq, endq
-    jl .last
+    jl .tail
 .end:
     RET
 %endmacro
@@ -633,6 +686,12 @@ THRESHOLD_CODES curve, linear
 THRESHOLD_CODES curve, spread
 THRESHOLD_CODES spin, linear
 THRESHOLD_CODES spin, spread
+
+%if HAVE_AVX512_EXTERNAL
+INIT_ZMM avx512
+THRESHOLD_CODES spin, linear
+THRESHOLD_CODES spin, spread
+%endif
 
 ; lo[t], hi[t] = the smallest and largest code of rows x 64 codes at
 ; codes + 64 t, rows stride codes apart, for t < tiles (rows >= 1)

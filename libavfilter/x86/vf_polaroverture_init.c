@@ -99,6 +99,16 @@ THRESHOLD_CODES(spread,      float)
 THRESHOLD_CODES(spin_linear, uint16_t)
 THRESHOLD_CODES(spin_spread, uint16_t)
 
+#define SPIN_CODES_AVX512(name)                                             \
+void ff_polaroverture_codes_ ## name ## _avx512(uint16_t *codes,            \
+                                                const uint16_t *reveal,     \
+                                                const POCodeRow *row,       \
+                                                ptrdiff_t start,            \
+                                                ptrdiff_t end);
+
+SPIN_CODES_AVX512(spin_linear)
+SPIN_CODES_AVX512(spin_spread)
+
 void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,
                                       ptrdiff_t rows, ptrdiff_t tiles);
@@ -122,6 +132,10 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->tile_range        = ff_polaroverture_tile_range_avx2;
         dsp->spin_reach        = ff_polaroverture_spin_reach_avx2;
         dsp->spin_invert       = ff_polaroverture_spin_invert_avx2;
+    }
+    if (EXTERNAL_AVX512(cpu_flags)) {
+        dsp->codes_spin_linear = ff_polaroverture_codes_spin_linear_avx512;
+        dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx512;
     }
 #endif
 }
