@@ -457,15 +457,22 @@ BLEND_RAMP 16
 ; loads: vgatherdpd made the builds 13-15% slower on AMD Zen 4, and gathers
 ; are slow on Zen 1-3 and Haswell too (AV_CPU_FLAG_SLOW_GATHER)
 %macro LOAD_PAIRS 4
-    mov          t1d, [rsp + offsets + 4 * %3]
-    mov          t2d, [rsp + offsets + 4 * %3 + 4]
-    movq        xm%1, [%4 + 4 * t1q]
-    movhps      xm%1, [%4 + 4 * t2q]
-    mov          t1d, [rsp + offsets + 4 * %3 + 16]
-    mov          t2d, [rsp + offsets + 4 * %3 + 20]
-    movq        xm%2, [%4 + 4 * t1q]
-    movhps      xm%2, [%4 + 4 * t2q]
-    vinsertf128  m%1, m%1, xm%2, 1
+%assign %%lane 0
+%rep mmsize / 16
+%if %%lane
+    %define %%pair xm%2
+%else
+    %define %%pair xm%1
+%endif
+    mov          t1d, [rsp + offsets + 4 * %3 + 16 * %%lane]
+    mov          t2d, [rsp + offsets + 4 * %3 + 16 * %%lane + 4]
+    movq      %%pair, [%4 + 4 * t1q]
+    movhps    %%pair, [%4 + 4 * t2q]
+%if %%lane
+    vinsertf128  m%1, m%1, xm%2, %%lane
+%endif
+%assign %%lane %%lane + 1
+%endrep
 %endmacro
 
 ; m%1, m%2 = the 32 bits of the spin map at tableq and nextq at the offsets
@@ -569,7 +576,9 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     LERP           5, 2, 3, 1, 4        ; 1 / |f|
     mulps         m0, m8
     mulps         m0, m5                ; T = r / R / |f|
+%if notcpuflag(avx512)
     pcmpeqd       m2, m2                ; (|f| = 0 or NaN: T is inf or NaN)
+%endif
 %else
     pmulld        m4, [rsp + 2 * mmsize]
     mulps         m0, m8
@@ -640,7 +649,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     mulps         m0, [ps_code_spread]
 %endif
 %if cpuflag(avx512)
-    ; (a turning curve's m2 is all true)
+    ; (m2 is all true)
     vrndscaleps   m0, m0, 2             ; ceil
     cvttps2dq     m0, m0
     mova          m1, [pd_65535]
@@ -689,6 +698,8 @@ THRESHOLD_CODES spin, spread
 
 %if HAVE_AVX512_EXTERNAL
 INIT_ZMM avx512
+THRESHOLD_CODES curve, linear
+THRESHOLD_CODES curve, spread
 THRESHOLD_CODES spin, linear
 THRESHOLD_CODES spin, spread
 %endif

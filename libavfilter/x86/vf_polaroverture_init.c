@@ -89,25 +89,19 @@ av_cold void ff_polaroverture_dsp_init_x86(PolarOvertureDSPContext *dsp,
 #endif
 }
 
-#define THRESHOLD_CODES(name, type)                                         \
-void ff_polaroverture_codes_##name##_avx2(uint16_t *codes, const type *table, \
-                                          const POCodeRow *row,              \
-                                          ptrdiff_t start, ptrdiff_t end);
+#define THRESHOLD_CODES(name, type, opt)                                    \
+void ff_polaroverture_codes_##name##_##opt(uint16_t *codes, const type *table, \
+                                           const POCodeRow *row,             \
+                                           ptrdiff_t start, ptrdiff_t end);
 
-THRESHOLD_CODES(linear,      float)
-THRESHOLD_CODES(spread,      float)
-THRESHOLD_CODES(spin_linear, uint16_t)
-THRESHOLD_CODES(spin_spread, uint16_t)
+#define THRESHOLD_CODES_ALL(opt)                                            \
+    THRESHOLD_CODES(linear,      float,    opt)                             \
+    THRESHOLD_CODES(spread,      float,    opt)                             \
+    THRESHOLD_CODES(spin_linear, uint16_t, opt)                             \
+    THRESHOLD_CODES(spin_spread, uint16_t, opt)
 
-#define SPIN_CODES_AVX512(name)                                             \
-void ff_polaroverture_codes_ ## name ## _avx512(uint16_t *codes,            \
-                                                const uint16_t *reveal,     \
-                                                const POCodeRow *row,       \
-                                                ptrdiff_t start,            \
-                                                ptrdiff_t end);
-
-SPIN_CODES_AVX512(spin_linear)
-SPIN_CODES_AVX512(spin_spread)
+THRESHOLD_CODES_ALL(avx2)
+THRESHOLD_CODES_ALL(avx512)
 
 void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,
@@ -134,6 +128,8 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->spin_invert       = ff_polaroverture_spin_invert_avx2;
     }
     if (EXTERNAL_AVX512(cpu_flags)) {
+        dsp->codes_linear      = ff_polaroverture_codes_linear_avx512;
+        dsp->codes_spread      = ff_polaroverture_codes_spread_avx512;
         dsp->codes_spin_linear = ff_polaroverture_codes_spin_linear_avx512;
         dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx512;
     }
