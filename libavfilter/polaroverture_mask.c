@@ -264,6 +264,8 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
             for (int j = ends[k]; j <= PO_SPIN_RHOS; j++)
                 row[j] = PO_REVEAL_NEVER;
             row[PO_SPIN_RHOS + 1] = row[PO_SPIN_RHOS];
+            sm->row_finite[i + k] = ends[k] > PO_SPIN_RHOS ? PO_SPIN_STRIDE
+                                                           : ends[k];
         }
     }
 }
@@ -273,21 +275,10 @@ void ff_polaroverture_spin_wrap(POSpinMap *sm)
     /* diamond angle 4 is 0 again */
     memcpy(sm->reveal + (size_t)PO_SPIN_THETAS * PO_SPIN_STRIDE, sm->reveal,
            2 * PO_SPIN_STRIDE * sizeof(*sm->reveal));
-    /* spin_invert() writes finite times, then never: a bisection a row */
+    /* (the rows after the turn repeat the first two) */
     sm->finite_cols = PO_SPIN_STRIDE;
-    for (int i = 0; i < PO_SPIN_THETAS + 2; i++) {
-        const uint16_t *row = sm->reveal + (size_t)i * PO_SPIN_STRIDE;
-        int lo = 0, hi = sm->finite_cols;
-
-        while (lo < hi) {
-            int mid = lo + (hi - lo) / 2;
-            if (row[mid] != PO_REVEAL_NEVER)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
-        sm->finite_cols = lo;
-    }
+    for (int i = 0; i < PO_SPIN_THETAS; i++)
+        sm->finite_cols = FFMIN(sm->finite_cols, sm->row_finite[i]);
 }
 
 void ff_polaroverture_spin_free(POSpinMap *sm)

@@ -140,6 +140,7 @@ typedef struct POSpinMap {
      * column its turning curve never reaches, +inf after it
      */
     int finite_cols;
+    int row_finite[PO_SPIN_THETAS];    ///< those of each direction
 } POSpinMap;
 
 /** Where a plane's samples sit and how the polar coordinates are taken. */
