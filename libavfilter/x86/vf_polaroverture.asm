@@ -453,7 +453,8 @@ BLEND_RAMP 16
 %endmacro
 
 ; m%1 = the pairs of floats of the table at %4 at the offsets of samples %3,
-; %3 + 1 | %3 + 4, %3 + 5 at [rsp + offsets]; m%2 clobbered. Plain 8-byte
+; %3 + 1 | %3 + 4, %3 + 5 | ... (two a 128-bit lane) at [rsp + offsets];
+; m%2 clobbered. Plain 8-byte
 ; loads: vgatherdpd made the builds 13-15% slower on AMD Zen 4, and gathers
 ; are slow on Zen 1-3 and Haswell too (AV_CPU_FLAG_SLOW_GATHER)
 %macro LOAD_PAIRS 4
@@ -570,7 +571,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     LOAD_PAIRS     1, 5, 0, tableq
     LOAD_PAIRS     2, 5, 2, tableq
     ; within each 128-bit lane: the entries, then the entries after them,
-    ; of samples 0-3 and 4-7
+    ; of samples 0-3, 4-7, ...
     shufps        m5, m1, m2, q2020
     shufps        m2, m1, m2, q3131
     LERP           5, 2, 3, 1, 4        ; 1 / |f|
