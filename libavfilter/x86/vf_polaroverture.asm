@@ -576,10 +576,8 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     shufps        m2, m1, m2, q3131
     LERP           5, 2, 3, 1, 4        ; 1 / |f|
     mulps         m0, m8
-    mulps         m0, m5                ; T = r / R / |f|
-%if notcpuflag(avx512)
-    pcmpeqd       m2, m2                ; (|f| = 0 or NaN: T is inf or NaN)
-%endif
+    mulps         m0, m5                ; T = r / R / |f|, inf or NaN where
+                                        ; |f| is 0 or NaN
 %else
     pmulld        m4, [rsp + 2 * mmsize]
     mulps         m0, m8
@@ -630,11 +628,8 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     LERP           5, 4, 3, 1, 2
 .reveal:
     mulps         m0, m5, [ps_reveal_unit] ; T, the reveal time
-%if notcpuflag(avx512)
-    pcmpeqd       m2, m2
 %endif
-%endif
-    ; the code of T, PO_CODE_NEVER where m2 or the range test is false
+    ; the code of T, PO_CODE_NEVER where the range test is false
 %if cpuflag(avx512)
     %define in_range k1
 %else
@@ -650,7 +645,6 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     mulps         m0, [ps_code_spread]
 %endif
 %if cpuflag(avx512)
-    ; (m2 is all true)
     vrndscaleps   m0, m0, 2             ; ceil
     cvttps2dq     m0, m0
     mova          m1, [pd_65535]
@@ -658,11 +652,10 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     vpmovusdw    ym0, m1
     %define codes_words ym0
 %else
-    andps         m2, m3
     roundps       m0, m0, 2             ; ceil
     cvttps2dq     m0, m0
     mova          m1, [pd_65535]
-    vblendvps     m0, m1, m0, m2
+    vblendvps     m0, m1, m0, m3
     vextracti128 xm1, m0, 1
     packusdw     xm0, xm1
     %define codes_words xm0
