@@ -164,14 +164,15 @@ static inline double table_lookup(const float *table, int size, double u)
 static void spin_reach_c(float *reach, const float *theta,
                          const POSpinSteps *s)
 {
-    double best[4] = { 0 };
+    const int lanes = s->lanes;
+    double best[PO_SPIN_LANES] = { 0 };
 
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < lanes; k++)
         reach[k] = 0;
     for (int n = 1; n <= s->steps; n++) {
         double p = (double)n / s->steps;
         int done = 0;
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k < lanes; k++) {
             double u = s->u0[k] - n * s->turn, f;
             /* one turn back into the table, without the libm floor */
             int turns = (int)(u * (1.0 / s->size));
@@ -179,10 +180,10 @@ static void spin_reach_c(float *reach, const float *theta,
             f = table_lookup(theta, s->size, u - turns * (double)s->size);
             if (p * f > best[k])    /* false for NaN */
                 best[k] = p * f;
-            reach[4 * n + k] = best[k];
-            done += reach[4 * n + k] >= s->enough;
+            reach[lanes * n + k] = best[k];
+            done += reach[lanes * n + k] >= s->enough;
         }
-        if (done == 4)
+        if (done == lanes)
             break;
     }
 }
@@ -207,7 +208,7 @@ static void spin_invert_c(uint16_t *times, int *ends, const float *reach,
     for (int j = 0; j <= PO_SPIN_RHOS; j++)
         col[j] = j * s->rho_step;
     col[PO_SPIN_RHOS + 1] = NAN;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < s->lanes; k++) {
         uint16_t *out = times + k * PO_SPIN_SCRATCH;
         int j = 1;
 
@@ -215,7 +216,8 @@ static void spin_invert_c(uint16_t *times, int *ends, const float *reach,
          * reaches first, interpolated along the step */
         out[0] = 0;
         for (int n = 1; n <= s->steps && j <= PO_SPIN_RHOS; n++) {
-            float r0 = reach[4 * (n - 1) + k], r1 = reach[4 * n + k];
+            float r0 = reach[s->lanes * (n - 1) + k];
+            float r1 = reach[s->lanes * n + k];
             double inv_rise;
             if (!(col[j] <= r1))
                 continue;
@@ -241,23 +243,25 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
         .steps = PO_SPIN_STEPS,
         .size  = PO_CURVE_STEPS,
     };
-    float reach[4 * (PO_SPIN_STEPS + 1)];
-    uint16_t times[4 * PO_SPIN_SCRATCH];
-    int ends[4];
+    float reach[PO_SPIN_LANES * (PO_SPIN_STEPS + 1)];
+    uint16_t times[PO_SPIN_LANES * PO_SPIN_SCRATCH];
+    int ends[PO_SPIN_LANES];
+    const int lanes = dsp->spin_lanes ? dsp->spin_lanes : PO_SPIN_LANES;
 
     steps.rho_step = sm->rho_max / PO_SPIN_RHOS;
     steps.rhos     = PO_SPIN_RHOS;
+    steps.lanes    = lanes;
     /* a direction that reaches the last column needs no further step */
     steps.enough   = PO_SPIN_RHOS * steps.rho_step;
-    /* how far the turning curve has reached by each step, four directions
+    /* how far the turning curve has reached by each step, lanes directions
      * at a time (the last ones of a slice repeated) */
-    for (int i = i0; i < i1; i += 4) {
-        for (int k = 0; k < 4; k++)
+    for (int i = i0; i < i1; i += lanes) {
+        for (int k = 0; k < lanes; k++)
             steps.u0[k] = (diamond_theta(4.0 * FFMIN(i + k, i1 - 1) /
                                          PO_SPIN_THETAS) + M_PI) * per_radian;
         dsp->spin_reach(reach, curve->theta, &steps);
         dsp->spin_invert(times, ends, reach, &steps);
-        for (int k = 0; k < FFMIN(4, i1 - i); k++) {
+        for (int k = 0; k < FFMIN(lanes, i1 - i); k++) {
             uint16_t *row = sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE;
 
             memcpy(row, times + k * PO_SPIN_SCRATCH, ends[k] * sizeof(*row));
@@ -480,6 +484,7 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
     dsp->tile_range        = tile_range_c;
     dsp->spin_reach        = spin_reach_c;
     dsp->spin_invert       = spin_invert_c;
+    dsp->spin_lanes        = 0;
 
 #if ARCH_X86 && HAVE_X86ASM
     ff_polaroverture_mask_dsp_init_x86(dsp);

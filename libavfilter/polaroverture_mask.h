@@ -307,12 +307,16 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
                         : PO_CODE_NEVER;
 }
 
+/** the most directions of a turning curve done at once (a group) */
+#define PO_SPIN_LANES   8
+
 /**
- * A turning curve's steps in four directions at once.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 67.
+ * A turning curve's steps in lanes directions at once.
+ * x86/vf_polaroverture.asm reads the fields at offsets 0 to 103.
  */
 typedef struct POSpinSteps {
-    double u0[4];       ///< theta table positions of the directions at p = 0
+    /** theta table positions of the directions at p = 0 */
+    double u0[PO_SPIN_LANES];
     double turn;        ///< table positions the curve turns a step
     int steps;          ///< PO_SPIN_STEPS, a power of two
     int size;           ///< PO_CURVE_STEPS, the table's turn, a power of two
@@ -323,6 +327,7 @@ typedef struct POSpinSteps {
     double enough;
     double rho_step;    ///< r / R from one column of the map to the next
     int rhos;           ///< PO_SPIN_RHOS, the map's last column
+    int lanes;          ///< directions: POMaskDSPContext.spin_lanes
 } POSpinSteps;
 
 typedef struct POMaskDSPContext {
@@ -350,22 +355,28 @@ typedef struct POMaskDSPContext {
     void (*tile_range)(uint16_t *lo, uint16_t *hi, const uint16_t *codes,
                        ptrdiff_t stride, ptrdiff_t rows, ptrdiff_t tiles);
     /**
-     * reach[4 n + k] for n in [0, s->steps]: the running maximum over
-     * m <= n of m / steps |f(u0[k] - m turn)| (in double, then as float),
-     * |f| interpolated from the theta table, where a NaN does not count;
-     * written up to the first n at which all four floats are >= enough
+     * reach[lanes n + k] for n in [0, s->steps] and k < lanes: the running
+     * maximum over m <= n of m / steps |f(u0[k] - m turn)| (in double, then
+     * as float), |f| interpolated from the theta table, where a NaN does
+     * not count; written up to the first n at which all lanes' floats are
+     * >= enough
      */
     void (*spin_reach)(float *reach, const float *theta,
                        const POSpinSteps *s);
     /**
-     * The inverse of the four reaches: the reveal time of column j of
-     * direction k, the first p at which reach[4 n + k] >= j rho_step,
+     * The inverse of the lanes reaches: the reveal time of column j of
+     * direction k, the first p at which reach[lanes n + k] >= j rho_step,
      * interpolated along that step, round(p PO_REVEAL_ONE), in
      * times[k PO_SPIN_SCRATCH + j] for j < ends[k]; no step reaches the
      * columns from ends[k] to rhos. The times after ends[k] are scratch.
      */
     void (*spin_invert)(uint16_t *times, int *ends, const float *reach,
                         const POSpinSteps *s);
+    /**
+     * the directions spin_reach() and spin_invert() take at once (the
+     * vector's doubles); 0: any number up to PO_SPIN_LANES (C)
+     */
+    int spin_lanes;
 } POMaskDSPContext;
 
 /** The C kernels, or the CPU's SIMD ones. */

@@ -371,12 +371,14 @@ typedef struct SpinJob {
 static int spin_slice(AVFilterContext *ctx, void *arg, int jobnr, int nb_jobs)
 {
     const SpinJob *job = arg;
-    /* slices of whole groups of the four directions done at once */
-    const int groups = PO_SPIN_THETAS / 4;
+    /* slices of whole groups of the directions done at once */
+    const int groups = PO_SPIN_THETAS / PO_SPIN_LANES;
 
     ff_polaroverture_spin_rows(job->map, job->curve, job->dsp, job->spin,
-                               4 * ff_slice_pos(groups, jobnr, nb_jobs),
-                               4 * ff_slice_pos(groups, jobnr + 1, nb_jobs));
+                               PO_SPIN_LANES *
+                               ff_slice_pos(groups, jobnr, nb_jobs),
+                               PO_SPIN_LANES *
+                               ff_slice_pos(groups, jobnr + 1, nb_jobs));
     return 0;
 }
 

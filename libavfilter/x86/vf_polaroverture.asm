@@ -41,13 +41,13 @@ ps_inf:   times 16 dd 0x7f800000
 ps_code_one:      times 16 dd 32760.0  ; PO_CODE_ONE
 ps_code_spread:   times 16 dd 65534.0  ; PO_CODE_NEVER - 1
 ps_reveal_unit:   times 16 dd 0x37800100 ; 1.0f / PO_REVEAL_ONE
+pdbl_0_5: times 8 dq 0.5
+pdbl_1:   times 8 dq 1.0
 pd_16384: times 8 dd 16384
 pw_32767: times 16 dw 32767
-pdbl_0_5: times 4 dq 0.5
-pdbl_1:   times 4 dq 1.0
 pdbl_reveal_one:  times 4 dq 65534.0  ; PO_REVEAL_ONE
-pd_reveal_one:    times 4 dd 65534
-pd_1:     times 4 dd 1
+pd_reveal_one:    times 8 dd 65534
+pd_1:     times 8 dd 1
 
 SECTION .text
 
@@ -744,20 +744,33 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
 .end:
     RET
 
-; reach[4 n + k] for n in [0, steps]: the running maximum of
-; n / steps * |f(u0[k] - n turn)|, four directions a vector, in double as
+; the half of a vector's width that holds a dword of each double lane: xm
+; of a ymm of four directions, ym of a zmm of eight
+%macro SPIN_LANES 0
+%if mmsize == 64
+    %define lanes 8
+    %define H(n) ym %+ n
+%else
+    %define lanes 4
+    %define H(n) xm %+ n
+%endif
+%endmacro
+
+; reach[lanes n + k] for n in [0, steps]: the running maximum of
+; n / steps * |f(u0[k] - n turn)|, a direction a double lane, in double as
 ; spin_reach_c() in polaroverture_mask.c computes it (steps and the table
 ; size are powers of two: multiplying by their reciprocals is exact), up to
-; the first n at which all four have reached enough as floats
+; the first n at which all lanes have reached enough as floats
 ; m8 = u0, m9 = turn, m10 = 1 / steps, m11 = size, m12 = 1 / size,
-; xm13 = size - 1, m14 = n, m15 = the running maximum
-INIT_YMM avx2
-cglobal polaroverture_spin_reach, 3, 8, 16, 16, reach, theta, steps, n, last, \
+; H(13) = size - 1, m14 = n, m15 = the running maximum
+%macro SPIN_REACH 0
+SPIN_LANES
+cglobal polaroverture_spin_reach, 3, 8, 16, 32, reach, theta, steps, n, last, \
                                                done, t0, t1
     movu          m8, [stepsq]
-    vbroadcastsd  m9, [stepsq + 32]
-    mov           nd, [stepsq + 40]
-    mov        lastd, [stepsq + 44]
+    vbroadcastsd  m9, [stepsq + 64]
+    mov           nd, [stepsq + 72]
+    mov        lastd, [stepsq + 76]
     movd         xm0, nd
     vcvtdq2pd    xm0, xm0
     movsd        xm1, [pdbl_1]
@@ -771,207 +784,293 @@ cglobal polaroverture_spin_reach, 3, 8, 16, 16, reach, theta, steps, n, last, \
     vbroadcastsd m12, xm1
     dec        lastd
     movd        xm13, lastd
-    vpbroadcastd xm13, xm13
+    vpbroadcastd H(13), xm13
     mov        lastd, nd                ; steps
     mova         m14, [pdbl_1]
-    pxor         m15, m15
-    movu     [reachq], xm15
+    xorpd        m15, m15
+    movu     [reachq], H(15)
     mov           nq, 1
 .loop:
     mulpd         m0, m14, m9
     subpd         m0, m8, m0            ; u = u0 - n turn
     ; one turn back into the table: u - floor(u / size) size
     mulpd         m1, m0, m12
-    vcvttpd2dq   xm1, m1
-    vcvtdq2pd     m1, xm1               ; turns, truncated
+    vcvttpd2dq  H(1), m1
+    vcvtdq2pd     m1, H(1)              ; turns, truncated
     mulpd         m2, m1, m11
-    vcmppd        m2, m0, m2, 1         ; u < turns size: one turn fewer
+%if cpuflag(avx512)
+    vcmppd        k1, m0, m2, 1         ; u < turns size: one turn fewer
+    subpd         m1 {k1}, m1, [pdbl_1]
+%else
+    vcmppd        m2, m0, m2, 1
     andpd         m2, [pdbl_1]
     subpd         m1, m2
+%endif
     mulpd         m1, m11
     subpd         m0, m1                ; u within [0, size]
-    vcvttpd2dq   xm1, m0
-    pxor         xm2, xm2
-    pmaxsd       xm1, xm2
-    pminsd       xm1, xm13              ; i
-    vcvtdq2pd     m2, xm1
+    vcvttpd2dq  H(1), m0
+    pxor        H(2), H(2)
+    pmaxsd      H(1), H(2)
+    pminsd      H(1), H(13)             ; i
+    vcvtdq2pd     m2, H(1)
     subpd         m0, m2                ; frac
     ; theta[i] and theta[i + 1] of each direction, as one double (plain
-    ; loads, as in LOAD_PAIRS)
-    movu      [rsp], xm1
-    mov          t0d, [rsp]
-    mov          t1d, [rsp + 4]
-    movq         xm4, [thetaq + 4 * t0q]
-    movhps       xm4, [thetaq + 4 * t1q]
-    mov          t0d, [rsp + 8]
-    mov          t1d, [rsp + 12]
-    movq         xm5, [thetaq + 4 * t0q]
-    movhps       xm5, [thetaq + 4 * t1q]
-    shufps       xm6, xm4, xm5, q2020
-    shufps       xm5, xm4, xm5, q3131
-    vcvtps2pd     m6, xm6               ; v0
-    vcvtps2pd     m5, xm5               ; v1
+    ; loads, as in LOAD_PAIRS), four directions a 128-bit lane
+    movu      [rsp], H(1)
+%assign %%quad 0
+%rep lanes / 4
+    mov          t0d, [rsp + 16 * %%quad]
+    mov          t1d, [rsp + 16 * %%quad + 4]
+    movq         xm6, [thetaq + 4 * t0q]
+    movhps       xm6, [thetaq + 4 * t1q]
+    mov          t0d, [rsp + 16 * %%quad + 8]
+    mov          t1d, [rsp + 16 * %%quad + 12]
+    movq         xm7, [thetaq + 4 * t0q]
+    movhps       xm7, [thetaq + 4 * t1q]
+%if %%quad
+    vinsertf128 H(4), H(4), xm6, 1
+    vinsertf128 H(5), H(5), xm7, 1
+%else
+    SWAP           4, 6
+    SWAP           5, 7
+%endif
+%assign %%quad %%quad + 1
+%endrep
+    shufps      H(6), H(4), H(5), q2020
+    shufps      H(5), H(4), H(5), q3131
+    vcvtps2pd     m6, H(6)              ; v0
+    vcvtps2pd     m5, H(5)              ; v1
     ; the lerp of ff_polaroverture_lerp(), in double
     subpd         m7, m5, m6
     mulpd         m7, m0
     addpd         m7, m6                ; v0 + (v1 - v0) frac
-    vcmppd        m2, m0, [pdbl_0_5], 1 ; frac < 0.5
-    vblendvpd     m2, m5, m6, m2        ; the nearest
+%if cpuflag(avx512)
+    vcmppd        k1, m0, [pdbl_0_5], 1 ; frac < 0.5
+    vblendmpd     m2 {k1}, m5, m6       ; the nearest
     subpd         m6, m6
     subpd         m5, m5
-    vcmppd        m6, m6, m5, 7         ; both finite
-    vblendvpd     m7, m2, m7, m6        ; |f|
+    vcmppd        k1, m6, m5, 7         ; both finite
+    vblendmpd     m7 {k1}, m2, m7       ; |f|
+%else
+    vcmppd        m2, m0, [pdbl_0_5], 1
+    vblendvpd     m2, m5, m6, m2
+    subpd         m6, m6
+    subpd         m5, m5
+    vcmppd        m6, m6, m5, 7
+    vblendvpd     m7, m2, m7, m6
+%endif
     mulpd         m1, m14, m10          ; p
     mulpd         m7, m1
     ; the larger, or the maximum so far where p |f| is NaN: vmaxpd, as
     ; x86inc's maxpd may swap the operands (it counts as commutative)
     vmaxpd       m15, m7, m15
-    vcvtpd2ps    xm7, m15
-    add       reachq, 16
-    movu     [reachq], xm7
-    vcvtps2pd     m7, xm7
-    vbroadcastsd  m1, [stepsq + 48]
-    vcmppd        m7, m7, m1, 13        ; >= enough
+    vcvtpd2ps   H(7), m15
+    add       reachq, 4 * lanes
+    movu     [reachq], H(7)
+    vcvtps2pd     m7, H(7)
+    vbroadcastsd  m1, [stepsq + 80]
+%if cpuflag(avx512)
+    vcmppd        k1, m7, m1, 13        ; >= enough
+    kortestb      k1, k1
+    jc .end                             ; all of them
+%else
+    vcmppd        m7, m7, m1, 13
     vmovmskpd  doned, m7
     cmp        doned, 15
     je .end
+%endif
     addpd        m14, [pdbl_1]
     inc           nq
     cmp           nq, lastq
     jle .loop
 .end:
     RET
+%endmacro
 
-; m%1 = the reveal times (int32) of columns xm15 of the four directions at
-; this step, as spin_invert_c() computes them; xm15 += 1
+INIT_YMM avx2
+SPIN_REACH
+%if HAVE_AVX512_EXTERNAL
+INIT_ZMM avx512
+SPIN_REACH
+%endif
+
+; H(%1) = the reveal times (int32) of columns H(15) of the directions at
+; this step, as spin_invert_c() computes them; H(15) += 1
 %macro COLUMN_TIME 1
-    vcvtdq2pd    m%1, xm15
+    vcvtdq2pd    m%1, H(15)
     mulpd        m%1, m12               ; the column's r / R
     subpd        m%1, m0
     mulpd        m%1, m2
     addpd        m%1, m3                ; t
     addpd        m%1, [pdbl_0_5]
-    vcvttpd2dq  xm%1, m%1
-    pminsd      xm%1, [pd_reveal_one]
-    paddd       xm15, xm8
+    vcvttpd2dq H(%1), m%1
+    pminsd     H(%1), [pd_reveal_one]
+    paddd      H(15), H(8)
 %endmacro
 
-; spin_invert_c(), the four directions in lockstep, a step at a time: the
-; step reaches the columns before cnt (the quotient's floor, corrected by
-; the products the C version compares); where a direction has columns left
+; whether any H(%1) > H(%2) (nonzero), for jz / jnz; t0 clobbered
+%macro ANY_GREATER 2
+%if cpuflag(avx512)
+    pcmpgtd       k1, H(%1), H(%2)
+    kortestb      k1, k1
+%else
+    pcmpgtd      xm4, xm%1, xm%2
+    movmskps     t0d, xm4
+    test         t0d, t0d
+%endif
+%endmacro
+
+; spin_invert_c(), the directions in lockstep, a step at a time: the step
+; reaches the columns before cnt (the quotient's floor, corrected by the
+; products the C version compares); where a direction has columns left
 ; before cnt, the times of its next four are stored, and its next column
 ; advances to cnt or by four, the step again after that. The stores past
 ; cnt are the next step's to overwrite, or scratch (rows of times are
 ; rhos + 8 apart, PO_SPIN_SCRATCH). No branch depends on one direction's
 ; columns (the C version's mispredictions are most of its time), and the
 ; next column depends on the one before only through a minimum.
-; xm14 = next column, m0 = r0, m2 = per_step / rise, m3 = (n - 1) per_step,
-; xm1 = cnt, m12 = rho_step, m11 = 1 / rho_step, xm9 = rhos + 1
-cglobal polaroverture_spin_invert, 4, 12, 16, 96, times, ends, reach, steps, \
-                                                 n, last, row1, row2, t0, t1, \
-                                                 t2, t3
-    mov        lastd, [stepsq + 40]
+; H(14) = next column, m0 = r0, m2 = per_step / rise, m3 = (n - 1) per_step,
+; H(1) = cnt, m12 = rho_step, m11 = 1 / rho_step, H(9) = rhos + 1,
+; H(13) = each direction's first time in times, H(8) = 1
+; stack: [rsp] offsets of stores, [rsp + mmsize] per_step,
+; [rsp + 2 mmsize] the last column's r / R
+%macro SPIN_INVERT 0
+SPIN_LANES
+cglobal polaroverture_spin_invert, 4, 8, 16, 3 * mmsize, times, ends, reach, \
+                                   steps, n, last, t0, t1
+    mov        lastd, [stepsq + 72]
     movd         xm0, lastd
     vcvtdq2pd    xm0, xm0
     movsd        xm1, [pdbl_reveal_one]
     divsd        xm1, xm0
     vbroadcastsd  m1, xm1
-    movu [rsp + 32], m1                 ; per_step
-    vbroadcastsd  m1, [stepsq + 48]
-    movu [rsp + 64], m1                 ; the last column's r / R
-    vbroadcastsd m12, [stepsq + 56]
+    movu [rsp + mmsize], m1             ; per_step
+    vbroadcastsd  m1, [stepsq + 80]
+    movu [rsp + 2 * mmsize], m1         ; the last column's r / R
+    vbroadcastsd m12, [stepsq + 88]
     movsd        xm1, [pdbl_1]
-    divsd        xm1, [stepsq + 56]
+    divsd        xm1, [stepsq + 88]
     vbroadcastsd m11, xm1
-    movsxd     row1q, dword [stepsq + 64]
-    lea        row2q, [2 * row1q + 16]  ; the bytes of a row of times
-    inc        row1d
-    movd         xm9, row1d
-    vpbroadcastd xm9, xm9
-    lea        row1q, [timesq + row2q]
-    DEFINE_ARGS times, ends, reach, row3, n, last, row1, row2, t0, t1, t2, t3
-    lea        row3q, [row1q + 2 * row2q]
-    lea        row2q, [row1q + row2q]
+    mov          t0d, [stepsq + 96]
+    lea          t1d, [t0q + 8]         ; a row of times, PO_SPIN_SCRATCH
+    inc          t0d
+    movd         xm9, t0d
+    vpbroadcastd H(9), xm9
+    movd        xm13, t1d
+    vpbroadcastd H(13), xm13
+    pmulld      H(13), [pd_0to15]
     xor          t0d, t0d
-    mov     [timesq], t0w               ; column 0: revealed at once
-    mov      [row1q], t0w
-    mov      [row2q], t0w
-    mov      [row3q], t0w
-    mova         xm8, [pd_1]
-    mova        xm14, xm8
+    mov           nd, lanes
+.first:
+    mov word [timesq + 2 * t0q], 0      ; column 0: revealed at once
+    add          t0d, t1d
+    dec           nd
+    jnz .first
+    mova        H(8), [pd_1]
+    mova       H(14), H(8)
     mov           nd, 1
 .step:
-    movu         xm0, [reachq]
-    movu         xm1, [reachq + 16]
-    subps        xm2, xm1, xm0          ; the rise, in float
-    vcvtps2pd     m2, xm2
-    movu          m3, [rsp + 32]
+    movu        H(0), [reachq]
+    movu        H(1), [reachq + 4 * lanes]
+    subps       H(2), H(1), H(0)        ; the rise, in float
+    vcvtps2pd     m2, H(2)
+    movu          m3, [rsp + mmsize]
     divpd         m2, m3, m2
-    vcvtps2pd     m0, xm0
-    vcvtps2pd     m1, xm1
-    minpd         m1, [rsp + 64]        ; no column after the last
+    vcvtps2pd     m0, H(0)
+    vcvtps2pd     m1, H(1)
+    minpd         m1, [rsp + 2 * mmsize] ; no column after the last
     ; cnt: the quotient's floor f, then f + 1 and f + 2 where the columns
     ; f and f + 1 are reached
     mulpd         m4, m1, m11
-    vcvttpd2dq   xm4, m4
-    vcvtdq2pd     m5, xm4
+    vcvttpd2dq  H(4), m4
+    vcvtdq2pd     m5, H(4)
     mulpd         m5, m12
-    vcmppd        m5, m5, m1, 2
-    paddd        xm6, xm4, xm8
-    vcvtdq2pd     m7, xm6
+    paddd       H(6), H(4), H(8)
+    vcvtdq2pd     m7, H(6)
     mulpd         m7, m12
+%if cpuflag(avx512)
+    vcmppd        k1, m5, m1, 2
+    vcmppd        k2, m7, m1, 2
+    paddd       H(4) {k1}, H(4), H(8)
+    paddd       H(4) {k2}, H(4), H(8)
+    pminsd      H(1), H(4), H(9)        ; cnt
+%else
+    vcmppd        m5, m5, m1, 2
     vcmppd        m7, m7, m1, 2
     paddq         m5, m7
     vextracti128 xm7, m5, 1
     shufps       xm5, xm7, q2020
     psubd        xm1, xm4, xm5
-    pminsd       xm1, xm9               ; cnt
+    pminsd       xm1, xm9
+%endif
     lea          t0d, [nq - 1]
-    cvtsi2sd     xm3, t0d
-    mulsd        xm3, [rsp + 32]
+    movd         xm3, t0d
+    vcvtdq2pd    xm3, xm3
+    mulsd        xm3, [rsp + mmsize]
     vbroadcastsd  m3, xm3
-    pcmpgtd      xm4, xm1, xm14
-    movmskps     t0d, xm4
-    test         t0d, t0d
+    ANY_GREATER    1, 14
     jz .next
 .columns:
-    mova        xm15, xm14
+    mova       H(15), H(14)
     COLUMN_TIME    4
     COLUMN_TIME    5
     COLUMN_TIME    6
     COLUMN_TIME    7
-    ; each direction's four times as words, in one quadword
-    packusdw     xm4, xm5
-    packusdw     xm6, xm7
-    punpcklwd    xm5, xm4, xm6
-    punpckhwd    xm4, xm6
-    punpcklwd    xm6, xm5, xm4
-    punpckhwd    xm5, xm4
-    movu      [rsp], xm14
-    mov          t0d, [rsp]
-    mov          t1d, [rsp + 4]
-    mov          t2d, [rsp + 8]
-    mov          t3d, [rsp + 12]
-    movq [timesq + 2 * t0q], xm6
-    movhps [row1q + 2 * t1q], xm6
-    movq  [row2q + 2 * t2q], xm5
-    movhps [row3q + 2 * t3q], xm5
-    pminsd      xm14, xm1, xm15         ; (cnt grows with the steps)
-    pcmpgtd      xm4, xm1, xm14         ; more than four reached
-    movmskps     t0d, xm4
-    test         t0d, t0d
+    ; each direction's four times as words, in one quadword: those of
+    ; directions 0-1 and 2-3 in xm6 and xm5, 4-5 and 6-7 in their high
+    ; lanes
+    packusdw    H(4), H(5)
+    packusdw    H(6), H(7)
+    punpcklwd   H(5), H(4), H(6)
+    punpckhwd   H(4), H(6)
+    punpcklwd   H(6), H(5), H(4)
+    punpckhwd   H(5), H(4)
+    paddd       H(4), H(14), H(13)
+    movu      [rsp], H(4)
+%assign %%quad 0
+%rep lanes / 4
+%if %%quad
+    vextracti128 xm6, H(6), 1
+    vextracti128 xm5, H(5), 1
+%endif
+    mov          t0d, [rsp + 16 * %%quad]
+    mov          t1d, [rsp + 16 * %%quad + 4]
+    movq   [timesq + 2 * t0q], xm6
+    movhps [timesq + 2 * t1q], xm6
+    mov          t0d, [rsp + 16 * %%quad + 8]
+    mov          t1d, [rsp + 16 * %%quad + 12]
+    movq   [timesq + 2 * t0q], xm5
+    movhps [timesq + 2 * t1q], xm5
+%assign %%quad %%quad + 1
+%endrep
+    pminsd     H(14), H(1), H(15)       ; (cnt grows with the steps)
+    ANY_GREATER    1, 14                ; more than four reached
     jnz .columns
-    pcmpeqd      xm4, xm14, xm9         ; every column reached
+%if cpuflag(avx512)
+    pcmpeqd       k1, H(14), H(9)
+    kortestb      k1, k1
+    jc .end                             ; every column reached
+%else
+    pcmpeqd      xm4, xm14, xm9
     movmskps     t0d, xm4
     cmp          t0d, 15
     je .end
+%endif
 .next:
-    add       reachq, 16
+    add       reachq, 4 * lanes
     inc           nd
     cmp           nd, lastd
     jle .step
 .end:
-    movu     [endsq], xm14
+    movu     [endsq], H(14)
     RET
+%endmacro
+
+INIT_YMM avx2
+SPIN_INVERT
+%if HAVE_AVX512_EXTERNAL
+INIT_ZMM avx512
+SPIN_INVERT
+%endif
 
 %endif ; ARCH_X86_64

@@ -277,12 +277,23 @@ static void check_thresholds(void)
     }
 }
 
+/*
+ * Whether the functions of dsp are tested with lanes directions: a SIMD
+ * version takes its own number, which names it; the C version, each name's
+ * reference (checkasm's first version, the one newer versions compare
+ * with), takes any.
+ */
+static int spin_lanes_tested(const POMaskDSPContext *dsp, int lanes)
+{
+    return dsp->spin_lanes == lanes || !dsp->spin_lanes;
+}
+
 /* the reach of a curve turning by random amounts, theta tables with zeros,
  * poles and NaN, directions anywhere in the turn, stopping early or not */
-static void check_spin_reach(void)
+static void check_spin_reach(int lanes)
 {
     static float theta[PO_CURVE_STEPS + 2];
-    enum { REACH = 4 * (PO_SPIN_STEPS + 1) + 4 };
+    enum { REACH = PO_SPIN_LANES * (PO_SPIN_STEPS + 2) };
     LOCAL_ALIGNED_32(float, reach_ref, [REACH]);
     LOCAL_ALIGNED_32(float, reach_new, [REACH]);
     POMaskDSPContext dsp;
@@ -290,7 +301,9 @@ static void check_spin_reach(void)
 
     ff_polaroverture_mask_dsp_init(&dsp);
     randomize_curve(theta);
-    if (!check_func(dsp.spin_reach, "polaroverture_spin_reach"))
+    steps.lanes = lanes;
+    if (!spin_lanes_tested(&dsp, lanes) ||
+        !check_func(dsp.spin_reach, "polaroverture_spin_reach_x%d", lanes))
         return;
     declare_func(void, float *reach, const float *theta, const POSpinSteps *s);
     for (int i = 0; i < 16; i++) {
@@ -298,10 +311,10 @@ static void check_spin_reach(void)
         double spin = i ? ((int)(rnd() % 2000001) - 1000000) / 1000.0 : 0;
 
         steps.turn = spin * (PO_CURVE_STEPS / (2 * M_PI)) / PO_SPIN_STEPS;
-        for (int k = 0; k < 4; k++)
+        for (int k = 0; k < steps.lanes; k++)
             steps.u0[k] = (rnd() % (1u << 30)) / (double)(1u << 30) *
                           PO_CURVE_STEPS;
-        /* all steps, or up to where the four have reached a random reach */
+        /* all steps, or up to where all have reached a random reach */
         steps.enough = i & 1 ? INFINITY : (rnd() % 4096) / 2048.0;
         memset(reach_ref, 0x5A, REACH * sizeof(*reach_ref));
         memset(reach_new, 0x5A, REACH * sizeof(*reach_new));
@@ -314,21 +327,24 @@ static void check_spin_reach(void)
 }
 
 /*
- * The reveal times of four random reaches: running maxima of steps of every
- * size, none to many columns at once, up to the step at which all four reach
- * the last column (the steps after it are not read) or to the end
+ * The reveal times of random reaches: running maxima of steps of every
+ * size, none to many columns at once, up to the step at which all lanes
+ * reach the last column (the steps after it are not read) or to the end
  */
-static void check_spin_invert(void)
+static void check_spin_invert(int lanes)
 {
-    enum { REACH = 4 * (PO_SPIN_STEPS + 1) };
+    enum { REACH = PO_SPIN_LANES * (PO_SPIN_STEPS + 1) };
     LOCAL_ALIGNED_32(float, reach, [REACH]);
-    uint16_t times_ref[4 * PO_SPIN_SCRATCH], times_new[4 * PO_SPIN_SCRATCH];
-    int ends_ref[4], ends_new[4];
+    uint16_t times_ref[PO_SPIN_LANES * PO_SPIN_SCRATCH];
+    uint16_t times_new[PO_SPIN_LANES * PO_SPIN_SCRATCH];
+    int ends_ref[PO_SPIN_LANES], ends_new[PO_SPIN_LANES];
     POMaskDSPContext dsp;
-    POSpinSteps steps = { .steps = PO_SPIN_STEPS, .rhos = PO_SPIN_RHOS };
+    POSpinSteps steps = { .steps = PO_SPIN_STEPS, .rhos = PO_SPIN_RHOS,
+                          .lanes = lanes };
 
     ff_polaroverture_mask_dsp_init(&dsp);
-    if (!check_func(dsp.spin_invert, "polaroverture_spin_invert"))
+    if (!spin_lanes_tested(&dsp, lanes) ||
+        !check_func(dsp.spin_invert, "polaroverture_spin_invert_x%d", lanes))
         return;
     declare_func(void, uint16_t *times, int *ends, const float *reach,
                  const POSpinSteps *s);
@@ -336,28 +352,29 @@ static void check_spin_invert(void)
         steps.rho_step = (1 + rnd() % 1000) / (256.0 * PO_SPIN_RHOS);
         steps.enough   = PO_SPIN_RHOS * steps.rho_step;
         memset(reach, 0x5A, REACH * sizeof(*reach));
-        for (int k = 0; k < 4; k++)
+        for (int k = 0; k < lanes; k++)
             reach[k] = 0;
         for (int n = 1; n <= PO_SPIN_STEPS; n++) {
             int done = 0;
-            for (int k = 0; k < 4; k++) {
+            for (int k = 0; k < lanes; k++) {
                 /* mostly a column or two a step, at times none or many */
                 unsigned kind = rnd() % 16;
                 double rise = kind < 4 ? 0 :
                               kind < 15 ? (rnd() % 4096) / 1024.0 :
                                           (rnd() % 65536) / 256.0;
-                reach[4 * n + k] = reach[4 * (n - 1) + k] +
-                                   rise * steps.rho_step * (i & 1 ? 1 : 0.5);
-                done += reach[4 * n + k] >= steps.enough;
+                reach[lanes * n + k] = reach[lanes * (n - 1) + k] +
+                                       rise * steps.rho_step *
+                                       (i & 1 ? 1 : 0.5);
+                done += reach[lanes * n + k] >= steps.enough;
             }
-            if (done == 4)
+            if (done == lanes)
                 break;
         }
         memset(times_ref, 0, sizeof(times_ref));
         memset(times_new, 0, sizeof(times_new));
         call_ref(times_ref, ends_ref, reach, &steps);
         call_new(times_new, ends_new, reach, &steps);
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k < lanes; k++) {
             if (ends_ref[k] != ends_new[k] ||
                 memcmp(times_ref + k * PO_SPIN_SCRATCH,
                        times_new + k * PO_SPIN_SCRATCH,
@@ -371,8 +388,10 @@ static void check_spin_invert(void)
 void checkasm_check_vf_polaroverture(void)
 {
     check_thresholds();
-    check_spin_reach();
-    check_spin_invert();
+    for (int lanes = 4; lanes <= PO_SPIN_LANES; lanes *= 2) {
+        check_spin_reach(lanes);
+        check_spin_invert(lanes);
+    }
     report("polaroverture_codes");
 
     check_polaroverture(8);
