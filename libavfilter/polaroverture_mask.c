@@ -209,7 +209,7 @@ static void spin_invert_c(uint16_t *times, int *ends, const float *reach,
         col[j] = j * s->rho_step;
     col[PO_SPIN_RHOS + 1] = NAN;
     for (int k = 0; k < s->lanes; k++) {
-        uint16_t *out = times + k * PO_SPIN_SCRATCH;
+        uint16_t *out = times + k * PO_SPIN_STRIDE;
         int j = 1;
 
         /* each step gives the reveal times of the columns whose rho it
@@ -244,7 +244,6 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
         .size  = PO_CURVE_STEPS,
     };
     float reach[PO_SPIN_LANES * (PO_SPIN_STEPS + 1)];
-    uint16_t times[PO_SPIN_LANES * PO_SPIN_SCRATCH];
     int ends[PO_SPIN_LANES];
     const int lanes = dsp->spin_lanes ? dsp->spin_lanes : PO_SPIN_LANES;
 
@@ -254,17 +253,18 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
     /* a direction that reaches the last column needs no further step */
     steps.enough   = PO_SPIN_RHOS * steps.rho_step;
     /* how far the turning curve has reached by each step, lanes directions
-     * at a time (the last ones of a slice repeated) */
+     * at a time, inverted into their rows of the map */
     for (int i = i0; i < i1; i += lanes) {
-        for (int k = 0; k < lanes; k++)
-            steps.u0[k] = (diamond_theta(4.0 * FFMIN(i + k, i1 - 1) /
-                                         PO_SPIN_THETAS) + M_PI) * per_radian;
-        dsp->spin_reach(reach, curve->theta, &steps);
-        dsp->spin_invert(times, ends, reach, &steps);
-        for (int k = 0; k < FFMIN(lanes, i1 - i); k++) {
-            uint16_t *row = sm->reveal + (size_t)(i + k) * PO_SPIN_STRIDE;
+        uint16_t *rows = sm->reveal + (size_t)i * PO_SPIN_STRIDE;
 
-            memcpy(row, times + k * PO_SPIN_SCRATCH, ends[k] * sizeof(*row));
+        for (int k = 0; k < lanes; k++)
+            steps.u0[k] = (diamond_theta(4.0 * (i + k) / PO_SPIN_THETAS) +
+                           M_PI) * per_radian;
+        dsp->spin_reach(reach, curve->theta, &steps);
+        dsp->spin_invert(rows, ends, reach, &steps);
+        for (int k = 0; k < lanes; k++) {
+            uint16_t *row = rows + k * PO_SPIN_STRIDE;
+
             for (int j = ends[k]; j <= PO_SPIN_RHOS; j++)
                 row[j] = PO_REVEAL_NEVER;
             row[PO_SPIN_RHOS + 1] = row[PO_SPIN_RHOS];

@@ -108,13 +108,12 @@ typedef struct POCurve {
 #define PO_SPIN_RHOS    512
 #endif
 
-/** a row of the spin map: every r / R, the last one again */
-#define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 2)
 /**
- * a row of POMaskDSPContext.spin_invert()'s times: a row of the map and the
- * columns a SIMD store of four runs past its last one
+ * a row of the spin map: every r / R, the last one again, and the columns
+ * that POMaskDSPContext.spin_invert()'s stores of four run past it (up to
+ * four after the last, in the directions done before the others)
  */
-#define PO_SPIN_SCRATCH (PO_SPIN_RHOS + 8)
+#define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 8)
 
 /**
  * The map holds reveal times p in [0, 1] as round(p * PO_REVEAL_ONE), in 16
@@ -129,9 +128,9 @@ typedef struct POCurve {
 typedef struct POSpinMap {
     /**
      * PO_SPIN_THETAS + 2 rows, by diamond angle (the last two repeat the
-     * first two), of PO_SPIN_STRIDE reveal times, PO_REVEAL_NEVER for
+     * first two), of PO_SPIN_RHOS + 2 reveal times, PO_REVEAL_NEVER for
      * never, at r / R = rho_max j / PO_SPIN_RHOS (the last repeats the one
-     * before)
+     * before), PO_SPIN_STRIDE apart
      */
     uint16_t *reveal;
     double rho_max;     ///< r / R of column PO_SPIN_RHOS
@@ -367,8 +366,9 @@ typedef struct POMaskDSPContext {
      * The inverse of the lanes reaches: the reveal time of column j of
      * direction k, the first p at which reach[lanes n + k] >= j rho_step,
      * interpolated along that step, round(p PO_REVEAL_ONE), in
-     * times[k PO_SPIN_SCRATCH + j] for j < ends[k]; no step reaches the
-     * columns from ends[k] to rhos. The times after ends[k] are scratch.
+     * times[k PO_SPIN_STRIDE + j] for j < ends[k]; no step reaches the
+     * columns from ends[k] to rhos. The times from ends[k] to rhos + 4 are
+     * scratch.
      */
     void (*spin_invert)(uint16_t *times, int *ends, const float *reach,
                         const POSpinSteps *s);
@@ -437,7 +437,8 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
  * Build the reveal-time map of a curve turning by spin radians, in slices:
  * allocate the map (zeroed before, or built before) unless it is and set
  * its reach, rho_max R from the center, fill directions [i0, i1) of
- * PO_SPIN_THETAS, then the rows after the turn and finite_cols.
+ * PO_SPIN_THETAS (multiples of PO_SPIN_LANES), then the rows after the turn
+ * and finite_cols.
  * @return 0 or AVERROR(ENOMEM)
  */
 int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max);

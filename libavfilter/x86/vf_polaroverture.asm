@@ -926,7 +926,7 @@ SPIN_REACH
 ; before cnt, the times of its next four are stored, and its next column
 ; advances to cnt or by four, the step again after that. The stores past
 ; cnt are the next step's to overwrite, or scratch (rows of times are
-; rhos + 8 apart, PO_SPIN_SCRATCH). No branch depends on one direction's
+; rhos + 8 apart, PO_SPIN_STRIDE). No branch depends on one direction's
 ; columns (the C version's mispredictions are most of its time), and the
 ; next column depends on the one before only through a minimum.
 ; H(14) = next column, m0 = r0, m2 = per_step / rise, m3 = (n - 1) per_step,
@@ -952,7 +952,7 @@ cglobal polaroverture_spin_invert, 4, 8, 16, 3 * mmsize, times, ends, reach, \
     divsd        xm1, [stepsq + 88]
     vbroadcastsd m11, xm1
     mov          t0d, [stepsq + 96]
-    lea          t1d, [t0q + 8]         ; a row of times, PO_SPIN_SCRATCH
+    lea          t1d, [t0q + 8]         ; a row of times, PO_SPIN_STRIDE
     inc          t0d
     movd         xm9, t0d
     vpbroadcastd H(9), xm9

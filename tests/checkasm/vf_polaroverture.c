@@ -335,8 +335,8 @@ static void check_spin_invert(int lanes)
 {
     enum { REACH = PO_SPIN_LANES * (PO_SPIN_STEPS + 1) };
     LOCAL_ALIGNED_32(float, reach, [REACH]);
-    uint16_t times_ref[PO_SPIN_LANES * PO_SPIN_SCRATCH];
-    uint16_t times_new[PO_SPIN_LANES * PO_SPIN_SCRATCH];
+    uint16_t times_ref[PO_SPIN_LANES * PO_SPIN_STRIDE];
+    uint16_t times_new[PO_SPIN_LANES * PO_SPIN_STRIDE];
     int ends_ref[PO_SPIN_LANES], ends_new[PO_SPIN_LANES];
     POMaskDSPContext dsp;
     POSpinSteps steps = { .steps = PO_SPIN_STEPS, .rhos = PO_SPIN_RHOS,
@@ -370,16 +370,21 @@ static void check_spin_invert(int lanes)
             if (done == lanes)
                 break;
         }
-        memset(times_ref, 0, sizeof(times_ref));
-        memset(times_new, 0, sizeof(times_new));
+        memset(times_ref, 0x5A, sizeof(times_ref));
+        memset(times_new, 0x5A, sizeof(times_new));
         call_ref(times_ref, ends_ref, reach, &steps);
         call_new(times_new, ends_new, reach, &steps);
         for (int k = 0; k < lanes; k++) {
+            const uint16_t *row = times_new + k * PO_SPIN_STRIDE;
+
             if (ends_ref[k] != ends_new[k] ||
-                memcmp(times_ref + k * PO_SPIN_SCRATCH,
-                       times_new + k * PO_SPIN_SCRATCH,
-                       ends_ref[k] * sizeof(*times_ref)))
+                memcmp(times_ref + k * PO_SPIN_STRIDE, row,
+                       ends_ref[k] * sizeof(*row)))
                 fail();
+            /* the times are the map's rows: nothing after the scratch */
+            for (int j = PO_SPIN_RHOS + 5; j < PO_SPIN_STRIDE; j++)
+                if (row[j] != 0x5A5A)
+                    fail();
         }
     }
     bench_new(times_new, ends_new, reach, &steps);
