@@ -361,6 +361,19 @@ typedef struct MaskJob {
     uint32_t *area_count;       ///< PO_NB_CODES luma code counts a slice, or NULL
 } MaskJob;
 
+/**
+ * The slices a mask build is cut into. The threads take them in turn, so
+ * with more slices than threads, a thread that the host slows down does
+ * less of the work. (A frame's blend stays at a slice a thread: it takes
+ * about a millisecond, and more slices made it slower.)
+ */
+static int build_jobs(AVFilterContext *ctx)
+{
+    const int threads = ff_filter_get_nb_threads(ctx);
+
+    return threads > 1 ? 4 * threads : 1;
+}
+
 typedef struct SpinJob {
     POSpinMap *map;
     const POCurve *curve;
@@ -483,7 +496,8 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     AVFilterLink *outlink = ctx->outputs[0];
     const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(outlink->format);
     int w = outlink->w, h = outlink->h;
-    int nb_jobs = ff_filter_get_nb_threads(ctx);
+    const int threads = ff_filter_get_nb_threads(ctx);
+    const int nb_jobs = build_jobs(ctx);
     POPolarParams pp = {
         .radius     = s->reach * FFMAX(w, h),
         .half_angle = s->angle == PO_ANGLE_HALF,
@@ -508,12 +522,14 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         if (!s->curve_tab)
             return AVERROR(ENOMEM);
     }
+    /* area timing's counts: a slice per thread, as each slice's counts are
+     * summed after the build */
     if (s->timing == PO_TIMING_AREA && !s->area_scratch) {
-        s->area_scratch = av_malloc_array((size_t)nb_jobs * PO_NB_CODES,
+        s->area_scratch = av_malloc_array((size_t)threads * PO_NB_CODES,
                                           sizeof(*s->area_scratch));
         if (!s->area_scratch)
             return AVERROR(ENOMEM);
-        s->area_jobs = nb_jobs;
+        s->area_jobs = threads;
     }
     /* the sampled curve is kept for the commands that move it */
     if (new_curve || !s->curve_tab_valid || (s->spin && !s->curve_tab_theta)) {
