@@ -217,8 +217,8 @@ static av_always_inline float ff_polaroverture_lerp(float v0, float v1,
 
 /**
  * Distance r of sample x of a row from the center, and its diamond angle
- * within the quadrant in table steps, u in [0, quarter]. quarter is a power
- * of two, so that the kernels may scale before dividing.
+ * within the quadrant in table steps, u in [0, quarter], for any dx0 and dy
+ * (r may be +inf).
  */
 static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
                                                          ptrdiff_t x, float *u)
@@ -226,7 +226,9 @@ static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
     float dx = (float)x * row->step + row->dx0;
     float ax = fabsf(dx);
     float s = ax + row->ady;
-    float q = (ax * row->num_x + row->ady * row->num_y) * row->quarter / s;
+    /* the ratio first: it is at most 1, where scaling first overflowed to
+     * +inf for a center beyond 2^114 */
+    float q = (ax * row->num_x + row->ady * row->num_y) / s * row->quarter;
 
     /* NaN at the center itself (0 / 0), where any direction will do, and
      * for a center beyond float range (inf / inf): direction 0, as the

@@ -385,20 +385,19 @@ BLEND_RAMP 16
 ; sample.
 
 ; row constants: m7 = base, m8 = 1 / R (curve) or rho_scale (spin), [rsp] =
-; num_x quarter, [rsp + mmsize] = |dy| num_y quarter, m11 = |dy|, m12 = dy^2,
-; m13 = dx0, m14 = step, m15 = x of the vector's samples
+; num_x, [rsp + mmsize] = |dy| num_y, [rsp + 2 mmsize] = quarter, m11 = |dy|,
+; m12 = dy^2, m13 = dx0, m14 = step, m15 = x of the vector's samples
 %macro ROW_CONSTANTS 1 ; offset of m8's field
     vbroadcastss m13, [rowq]
     vbroadcastss m14, [rowq + 4]
     vbroadcastss m12, [rowq + 8]
     vbroadcastss m11, [rowq + 12]
-    vbroadcastss  m1, [rowq + 32]       ; quarter, a power of two: the
-    vbroadcastss  m2, [rowq + 16]       ; products are exact
-    mulps         m2, m1
+    vbroadcastss  m1, [rowq + 32]
+    movu [rsp + 2 * mmsize], m1
+    vbroadcastss  m2, [rowq + 16]
     movu      [rsp], m2
     vbroadcastss  m2, [rowq + 20]
     mulps         m2, m11
-    mulps         m2, m1
     movu [rsp + mmsize], m2
     vbroadcastss  m8, [rowq + %1]
     vpbroadcastd  m7, [rowq + 28]
@@ -420,7 +419,8 @@ BLEND_RAMP 16
     addps         m2, m1, m11           ; s = |dx| + |dy|
     mulps        m%2, m1, [rsp]
     addps        m%2, [rsp + mmsize]
-    divps        m%2, m2
+    divps        m%2, m2                ; within [0, 1]: no product
+    mulps        m%2, [rsp + 2 * mmsize] ; overflows, however far the center
     ; 0 / 0 at the center is NaN, which maxps replaces by its second operand
     maxps        m%2, [ps_0]            ; u
 %if mmsize == 64
@@ -535,21 +535,21 @@ BLEND_RAMP 16
 ; %1: curve or spin, %2: linear or spread
 %macro THRESHOLD_CODES 2
 %ifidn %1, curve
-cglobal polaroverture_codes_%2, 5, 9, 16, 3 * mmsize, codes, table, row, \
+cglobal polaroverture_codes_%2, 5, 9, 16, 4 * mmsize, codes, table, row, \
                                                      start, end, x, t0, t1, t2
-    %define offsets (2 * mmsize)
+    %define offsets (3 * mmsize)
     ROW_CONSTANTS 24                    ; 1 / R
 %else
-cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
+cglobal polaroverture_codes_spin_%2, 5, 10, 16, 7 * mmsize, codes, table, \
                                             row, start, end, x, t0, t1, t2, next
-    %define offsets (5 * mmsize)
+    %define offsets (6 * mmsize)
     ROW_CONSTANTS 36                    ; rho_scale
     vpbroadcastd  m1, [rowq + 44]
-    movu [rsp + 2 * mmsize], m1         ; the map's row length
+    movu [rsp + 3 * mmsize], m1         ; the map's row length
     movsxd       t0q, dword [rowq + 44]
     lea        nextq, [tableq + 2 * t0q] ; the next direction's row
     vbroadcastss  m1, [rowq + 40]
-    movu [rsp + 3 * mmsize], m1         ; the last column
+    movu [rsp + 4 * mmsize], m1         ; the last column
 %endif
     mov           xq, startq
     cmp           xq, endq
@@ -579,14 +579,14 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     mulps         m0, m5                ; T = r / R / |f|, inf or NaN where
                                         ; |f| is 0 or NaN
 %else
-    pmulld        m4, [rsp + 2 * mmsize]
+    pmulld        m4, [rsp + 3 * mmsize]
     mulps         m0, m8
-    minps         m0, [rsp + 3 * mmsize] ; r in map columns
+    minps         m0, [rsp + 4 * mmsize] ; r in map columns
     cvttps2dq     m5, m0
     cvtdq2ps      m6, m5
     subps         m0, m6                ; frac of r
     paddd         m4, m5
-    movu [rsp + 4 * mmsize], m3         ; frac of the direction
+    movu [rsp + 5 * mmsize], m3         ; frac of the direction
     movu [rsp + offsets], m4
     LOAD_WORD_PAIRS 1, 2                ; this direction, the next one
     ; where none of the four is never (most vectors: never is the map's
@@ -615,7 +615,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     subps         m3, m4
     mulps         m3, m0
     addps         m4, m3
-    movu          m3, [rsp + 4 * mmsize]
+    movu          m3, [rsp + 5 * mmsize]
     subps         m4, m5
     mulps         m4, m3
     addps         m5, m4
@@ -624,7 +624,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 6 * mmsize, codes, table, \
     REVEAL_UNITS   never
     LERP           5, 1, 0, 2, 6        ; this direction's reveal time
     LERP           4, 3, 0, 2, 6        ; the next direction's
-    movu          m3, [rsp + 4 * mmsize]
+    movu          m3, [rsp + 5 * mmsize]
     LERP           5, 4, 3, 1, 2
 .reveal:
     mulps         m0, m5, [ps_reveal_unit] ; T, the reveal time

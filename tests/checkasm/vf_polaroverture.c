@@ -167,6 +167,16 @@ static void randomize_reveal(uint16_t *reveal, int finite)
 
 /* a row segment as the mask builder makes them, and odd ones: the center
  * on a sample, rows through it, every quadrant and subsampling */
+/* a finite float of any magnitude and sign */
+static float any_float(void)
+{
+    for (;;) {
+        union { uint32_t u; float f; } v = { .u = rnd() };
+        if (isfinite(v.f))
+            return v.f;
+    }
+}
+
 static void randomize_code_row(POCodeRow *row, int i, int spin)
 {
     float dy = i & 3 ? (int)(rnd() % 4001) / 2.0f - 1000 : 0;
@@ -178,9 +188,19 @@ static void randomize_code_row(POCodeRow *row, int i, int spin)
     /* a center beyond float range: infinite dx and r */
     if (i % 16 == 5)
         row->dx0 = i & 16 ? INFINITY : -INFINITY;
+    /* a center of any magnitude, and one far enough that scaling the
+     * direction before the division would overflow */
+    if (i % 8 == 6) {
+        float far = ldexpf(1 + (rnd() & 0xFFFF) / 65536.0f, 100 + rnd() % 28);
+        row->dx0 = i & 8 ? any_float() : rnd() & 1 ? far : -far;
+        dy       = i & 8 ? (rnd() & 1 ? far : -far) : any_float();
+    }
     row->dy2     = dy * dy;
     row->ady     = fabsf(dy);
     row->num_x   = rnd() & 1;
+    /* the far coordinate's term counts */
+    if (i % 8 == 6)
+        row->num_x = !(i & 8);
     row->num_y   = 1 - row->num_x;
     row->inv_radius = 1 / (1 + (rnd() % 400000) / 100.0f);
     row->quarter = quarter;

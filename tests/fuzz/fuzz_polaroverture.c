@@ -63,6 +63,21 @@ static void expression(Input *in, char *out, int size)
     }
 }
 
+/* a start point: a usual one, or any double, from its bits (the filter
+ * refuses NaN and infinities cleanly) */
+static void centre(Input *in, char *out, int size)
+{
+    union { uint64_t u; double d; } v = { 0 };
+
+    if (byte(in) % 4) {
+        snprintf(out, size, "%s", centres[byte(in) % FF_ARRAY_ELEMS(centres)]);
+        return;
+    }
+    for (int i = 0; i < 8; i++)
+        v.u = v.u << 8 | byte(in);
+    snprintf(out, size, "%.17g", v.d);
+}
+
 static void fill(AVFrame *f, Input *in)
 {
     const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(f->format);
@@ -94,7 +109,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     AVRational tb[2] = { tbs[byte(&in) % 4], tbs[byte(&in) % 4] };
     int step[2] = { 1 + byte(&in) % 3, 1 + byte(&in) % 3 };
     int64_t jump[2] = { 0, 0 };     /* timestamp discontinuities so far */
-    char expr[128], opts[512], args[128];
+    char expr[128], opts[512], args[128], x0[32], y0[32];
     AVFrame *frame = NULL;
     int ret;
 
@@ -104,11 +119,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     graph->nb_threads = 1 + byte(&in) % 3;
 
     expression(&in, expr, sizeof(expr));
+    centre(&in, x0, sizeof(x0));
+    centre(&in, y0, sizeof(y0));
     snprintf(opts, sizeof(opts),
              "curve=%s:x0=%s:y0=%s:duration=%d:offset=%d:reach=%g:timing=%s:softness=%g:"
              "easing=%s:invert=%d:angle=%s:spin=%g:transition=%s:align=%s",
              byte(&in) & 1 ? expr : curves[byte(&in) % FF_ARRAY_ELEMS(curves)],
-             centres[byte(&in) % 8], centres[byte(&in) % 8],
+             x0, y0,
              (int)(byte(&in) % 5) * 40000, (int)(byte(&in) % 4) * 40000 - (byte(&in) % 7 == 0) * 1040000,
              (1 + byte(&in) % 40) / 10.0, timings[byte(&in) % 3], (byte(&in) % 12) / 10.0,
              easings[byte(&in) % 4], byte(&in) & 1, angles[byte(&in) & 1],
@@ -161,7 +178,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (byte(&in) % 8 == 0) {
             static const char *const cmds[][2] = { { "curve", "rose3" }, { "curve", "cos(" },
                 { "softness", "0.3" }, { "softness", "7" }, { "x0", "0/0" }, { "spin", "2" },
-                { "easing", "inout" }, { "start", "" }, { "reach", "0.1" }, { "invert", "1" } };
+                { "easing", "inout" }, { "start", "" }, { "reach", "0.1" }, { "invert", "1" },
+                { "x0", "1e35" }, { "y0", "-3e38" }, { "x0", "1.7e308" } };
             int c = byte(&in) % FF_ARRAY_ELEMS(cmds);
             avfilter_graph_send_command(graph, "po", cmds[c][0], cmds[c][1], NULL, 0, 0);
         }

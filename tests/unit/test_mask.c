@@ -4,6 +4,7 @@
  */
 
 #include <check.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -397,6 +398,57 @@ START_TEST(test_spin_circle_unchanged)
 }
 END_TEST
 
+/* a finite double of any magnitude and sign, from its bits */
+static double any_double(uint64_t *seed)
+{
+    for (;;) {
+        union { uint64_t u; double d; } v;
+        *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        v.u = *seed;
+        if (isfinite(v.d))
+            return v.d;
+    }
+}
+
+START_TEST(test_centre_any_magnitude)
+{
+    /* Every finite start point builds (2^114 to FLT_MAX crashed: the
+     * direction overflowed to +inf); one farther than a few R switches
+     * nothing before p = 1, at any softness, with or without spin. */
+    static const double edges[] = { 2.1e34, 3.4e38, 3.5e38, 1e300, DBL_MAX };
+    uint64_t seed = 12345;
+    POCurve *absf = sample("cardioid", 23, 17);
+    POSpinMap sm = { NULL };
+    POMask m;
+
+    ck_assert_int_eq(ff_polaroverture_mask_alloc(&m, 23, 17), 0);
+    for (int i = 0; i < 400; i++) {
+        double x0 = i < 10 ? edges[i / 2] * (i & 1 ? -1 : 1) : any_double(&seed);
+        double y0 = i < 10 ? 8 : any_double(&seed);
+        POPolarParams pp = { .x0 = i % 3 ? x0 : 11, .y0 = i % 3 == 1 ? 8 : y0,
+                             .radius = 23, .log2_sx = i & 1 };
+        int far = fabs(pp.x0) > 1e4 || fabs(pp.y0) > 1e4;
+
+        if (i & 2) {
+            ck_assert_int_eq(spin_map(&sm, absf, 2, farthest(pp.x0, pp.y0, 23, 17, 23)), 0);
+            pp.spin = &sm;
+        }
+        ff_polaroverture_mask_build(&m, absf, &pp, &dsp,
+                                    i & 4 ? PO_CODES_SPREAD : PO_CODES_LINEAR);
+        for (int k = 0; far && !(i & 4) && k < 23 * 17; k++)
+            ck_assert_msg(m.codes[k] == PO_CODE_NEVER, "x0 %g y0 %g: code %u",
+                          pp.x0, pp.y0, m.codes[k]);
+        /* T > 200: beyond 0.995 of the spread codes */
+        for (int k = 0; far && (i & 4) && k < 23 * 17; k++)
+            ck_assert_msg(m.codes[k] >= 65200, "x0 %g y0 %g: code %u",
+                          pp.x0, pp.y0, m.codes[k]);
+    }
+    ff_polaroverture_spin_free(&sm);
+    ff_polaroverture_mask_free(&m);
+    av_free(absf);
+}
+END_TEST
+
 START_TEST(test_half_angle)
 {
     /* half: theta folded into [-pi/2, pi/2], so cos + sin repeats through
@@ -442,6 +494,7 @@ int main(void)
     tcase_add_test(tc, test_spin_reveal);
     tcase_add_test(tc, test_spin_circle_unchanged);
     tcase_add_test(tc, test_half_angle);
+    tcase_add_test(tc, test_centre_any_magnitude);
     suite_add_tcase(s, tc);
 
     sr = srunner_create(s);
