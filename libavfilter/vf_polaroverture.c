@@ -1369,15 +1369,16 @@ static int activate_main_ended(AVFilterContext *ctx)
             return 0;
         }
         /* both inputs have ended: hold both last frames to finish, up to
-         * the p = 1 frame */
+         * the p = 1 frame, as the output asks for them (a source's frames:
+         * made ahead, they would fill the memory for a long transition) */
         if (s->last_out_pts - s->start_pts >= s->duration_pts)
             return enter_after(ctx);
+        if (!ff_outlink_frame_wanted(outlink))
+            return FFERROR_NOT_READY;
         duration = hold_step(ctx);
         t = s->last_out_pts - s->start_pts + duration;
-        ret = output_blend(ctx, s->main_last, s->second_cur, t,
-                           s->start_pts + t, duration);
-        ff_filter_set_ready(ctx, 100);
-        return ret;
+        return output_blend(ctx, s->main_last, s->second_cur, t,
+                            s->start_pts + t, duration);
     }
 
     if (t >= s->duration_pts)

@@ -28,3 +28,27 @@ n=$(ff -filter_complex "testsrc2=s=$S:r=25:d=0.6,sendcmd=f=$WORK/far.cmd[a];smpt
        -f framecrc - | grep -c '^0,')
 check_eq "x0 1e35 as a runtime command: the stream goes on (exit status, frames)" "$?:$n" "0:15"
 
+# --- held frames as the output takes them: both inputs ending before a long
+# transition made held frames without bound (630 MB for two 1 s inputs and
+# duration=100; duration=1e9 was killed at 24 GB, -frames:v ignored)
+# (inputs from files: ffmpeg's own sources within the graph are pulled by
+# the output, files' frames are pushed)
+ff -f lavfi -i testsrc2=s=320x240:r=25:d=1 -c:v mpeg4 "$WORK/one.mp4"
+ff -f lavfi -i smptehdbars=s=320x240:r=25:d=1 -c:v mpeg4 "$WORK/two.mp4"
+start=$(date +%s)
+n=$( (ulimit -v 4000000; ff -i "$WORK/one.mp4" -i "$WORK/two.mp4" -filter_complex "polaroverture=duration=1000000000" \
+     -frames:v 40 -f framecrc -) | grep -c '^0,')
+rc=$?
+took=$(( $(date +%s) - start ))
+check_eq "duration=1e9 s with both inputs ended: -frames:v 40 ends the run (frames)" "$n" "40"
+check "and at once (in $took s)" test "$took" -le 20
+# peak RSS of a run in KB (GNU time)
+peak_kb() {
+    /usr/bin/time -f %M -o "$WORK/rss" "$FFMPEG" -nostdin -hide_banner -loglevel error \
+        -i "$WORK/one.mp4" -i "$WORK/two.mp4" -filter_complex "$1" -f null - && tail -n 1 "$WORK/rss"
+}
+short=$(peak_kb "polaroverture=duration=2")
+long=$(peak_kb "polaroverture=duration=100")
+check "duration=100 (2475 held frames) in the memory of duration=2 ($long KB, $short KB)" \
+    test "$long" -le $((short + 20480))
+
