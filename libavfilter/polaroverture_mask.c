@@ -23,11 +23,13 @@
 #include <string.h>
 
 #include "libavutil/attributes.h"
+#include "libavutil/avstring.h"
 #include "libavutil/common.h"
 #include "libavutil/error.h"
 #include "libavutil/log.h"
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
+#include "libavutil/time.h"
 
 #include "config.h"
 #include "polaroverture_mask.h"
@@ -93,19 +95,104 @@ static const char *preset_expr(const char *name)
     return NULL;
 }
 
+/**
+ * The first of av_expr's iterating functions that expr calls, or NULL: a
+ * while() may never end, and taylor() and root() evaluate their argument
+ * up to 2024 times, nested as often as written, where a curve is evaluated
+ * 2^17 times per build.
+ */
+static int name_char(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' ||
+           av_isdigit(c);
+}
+
+static const char *iterating_function(const char *expr)
+{
+    static const char *const iterating[] = { "while", "taylor", "root" };
+    const char *p = expr;
+
+    while (*p) {
+        const char *name = p, *next;
+
+        if (av_isdigit(*p) || *p == '.') {
+            /* a number's digits and exponent are not a name */
+            while (name_char(*p) || *p == '.')
+                p++;
+            continue;
+        }
+        if (!name_char(*p)) {
+            p++;
+            continue;
+        }
+        while (name_char(*p))
+            p++;
+        for (next = p; av_isspace(*next); next++)
+            ;
+        for (int i = 0; *next == '(' && i < FF_ARRAY_ELEMS(iterating); i++)
+            if (p - name == strlen(iterating[i]) &&
+                !strncmp(name, iterating[i], p - name))
+                return iterating[i];
+    }
+    return NULL;
+}
+
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
                                  void *log_ctx)
 {
     const char *preset = preset_expr(curve);
-    int ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
-                            NULL, NULL, NULL, NULL, 0, log_ctx);
+    const char *iterating = preset ? NULL : iterating_function(curve);
+    int ret;
+
+    /* a long curve is shown by its start: av_log cuts its lines at 1 kB */
+    const int shown = 96, cut = strlen(curve) > shown;
+
+    if (iterating) {
+        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%.*s%s': %s() is not "
+               "allowed in a curve, whose %d samples must take a bounded "
+               "time\n", shown, curve, cut ? "..." : "", iterating,
+               PO_CURVE_EVALS);
+        return AVERROR(EINVAL);
+    }
+    ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
+                        NULL, NULL, NULL, NULL, 0, log_ctx);
     if (ret < 0)
-        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%s': expected a preset "
-               "(cos, sin2, cos2, cossin, cosec3, circle, cardioid, rose3, "
-               "rose4, lemniscate) or an expression in theta, W and H\n",
-               curve);
+        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%.*s%s': expected a "
+               "preset (cos, sin2, cos2, cossin, cosec3, circle, cardioid, "
+               "rose3, rose4, lemniscate) or an expression in theta, W and "
+               "H\n", shown, curve, cut ? "..." : "");
     return ret;
 }
+
+/*
+ * The bound on sampling a curve: a build may not keep a live stream (or a
+ * Ctrl-C) waiting longer. A sampling is refused once it has taken this
+ * long, or early, once it has taken a quarter of it and would take four
+ * times as long.
+ */
+#define SAMPLE_MAX_US   2000000
+
+/**
+ * Keep the time of a sampling of n of total evaluations within
+ * SAMPLE_MAX_US.
+ */
+static int sample_in_time(void *log_ctx, int64_t start, int n, int total)
+{
+    int64_t elapsed = av_gettime_relative() - start;
+    double projected = (double)elapsed * total / n;
+
+    if (elapsed <= SAMPLE_MAX_US &&
+        (elapsed <= SAMPLE_MAX_US / 4 || projected <= 4 * SAMPLE_MAX_US))
+        return 0;
+    av_log(log_ctx, AV_LOG_ERROR, "The curve is too slow to sample: %d of "
+           "its %d evaluations took %.2f s, all of them would take about "
+           "%.0f s, and a build may take at most %d s; simplify the curve\n",
+           n, total, elapsed / 1e6, projected / 1e6, SAMPLE_MAX_US / 1000000);
+    return AVERROR(EINVAL);
+}
+
+/* how many evaluations a sampling does between looks at the clock */
+#define SAMPLE_CLOCK_EVERY 256
 
 /* theta in (-pi, pi] of a diamond angle */
 static double diamond_theta(double d)
@@ -115,11 +202,14 @@ static double diamond_theta(double d)
     return theta > M_PI ? theta - 2 * M_PI : theta;
 }
 
-void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                   double h, int turning)
+int ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                  double h, int turning, void *log_ctx)
 {
     const int quarter = PO_CURVE_STEPS / 4;
+    const int total = (PO_CURVE_STEPS + 1) * (1 + !!turning);
+    const int64_t start = av_gettime_relative();
     double vars[3] = { 0, w, h };
+    int n = 0, ret;
 
     /* diamond_theta() of 4 i / STEPS, whose atan2 is the same in each
      * quadrant */
@@ -131,17 +221,26 @@ void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
             curve->rdir[q * quarter + j] =
                 1 / fabs(av_expr_eval(expr, vars, NULL));
         }
+        n += 4;
+        if (!(n % SAMPLE_CLOCK_EVERY) &&
+            (ret = sample_in_time(log_ctx, start, n, total)) < 0)
+            return ret;
     }
     vars[0] = 0;
     curve->rdir[PO_CURVE_STEPS] = 1 / fabs(av_expr_eval(expr, vars, NULL));
     curve->rdir[PO_CURVE_STEPS + 1] = curve->rdir[PO_CURVE_STEPS];
+    n++;
 
     if (!turning)
-        return;
+        return 0;
     for (int i = 0; i <= PO_CURVE_STEPS; i++) {
         vars[0] = -M_PI + i * (2 * M_PI / PO_CURVE_STEPS);
         curve->theta[i] = fabs(av_expr_eval(expr, vars, NULL));
+        if (!(++n % SAMPLE_CLOCK_EVERY) &&
+            (ret = sample_in_time(log_ctx, start, n, total)) < 0)
+            return ret;
     }
+    return 0;
 }
 
 /* a table of size entries over one turn at position u in [0, size] */

@@ -422,18 +422,25 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
                                  double *value);
 
 /**
- * Parse a curve: a preset name or an expression in theta, W and H.
+ * Parse a curve: a preset name or an expression in theta, W and H, without
+ * the iterating functions while(), taylor() and root(), whose cost has no
+ * bound.
  * @return 0 or a negative AVERROR code; the error is logged on log_ctx
  */
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
                                  void *log_ctx);
 
+/** The most evaluations of a curve a sampling makes (with spin). */
+#define PO_CURVE_EVALS  (2 * (PO_CURVE_STEPS + 1))
+
 /**
  * Sample 1 / |f| into the rdir table of a curve, and |f| into the theta table
  * too if it turns (spin).
+ * @return 0, or AVERROR(EINVAL) (logged) if the curve is too slow to
+ *         sample in the time a build may take
  */
-void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                   double h, int turning);
+int ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                  double h, int turning, void *log_ctx);
 
 /**
  * Build the reveal-time map of a curve turning by spin radians, in slices:

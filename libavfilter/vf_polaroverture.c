@@ -102,6 +102,7 @@ typedef struct PolarOvertureContext {
     /* scratch of the mask builds, kept so that a command does not map
      * fresh memory */
     POCurve *curve_tab;
+    POCurve *curve_next;        ///< where a new curve is sampled
     int curve_tab_valid;        ///< curve_tab holds the curve in use
     int curve_tab_theta;        ///< and its theta table
     int has_direction;          ///< the curve is positive somewhere
@@ -114,6 +115,10 @@ typedef struct PolarOvertureContext {
      * a hard edge is the same cut on either (the rank is monotonic).
      */
     int codes_ranked;
+    /* commands since the last frame: new masks are needed (and the curve
+     * must be sampled again) */
+    int masks_stale, curve_changed;
+    char *built[5];             ///< the geometry options the masks are of
     PORamp ramp;                ///< per frame: the soft edge
     int32_t *tile_weight[2];    ///< per frame: uniform weight of a tile, or -1
     int *tile_run_end[2];       ///< per frame: the next tile of another weight
@@ -322,6 +327,7 @@ static av_cold void uninit(AVFilterContext *ctx)
     s->curve = NULL;
     free_masks(s->masks);
     av_freep(&s->curve_tab);
+    av_freep(&s->curve_next);
     av_freep(&s->area_scratch);
     ff_polaroverture_spin_free(&s->spin_map);
     for (int i = 0; i < FF_ARRAY_ELEMS(s->tile_weight); i++) {
@@ -331,6 +337,8 @@ static av_cold void uninit(AVFilterContext *ctx)
     av_frame_free(&s->main_pending);
     av_frame_free(&s->main_last);
     av_frame_free(&s->second_cur);
+    for (int i = 0; i < FF_ARRAY_ELEMS(s->built); i++)
+        av_freep(&s->built[i]);
 }
 
 /** Whether |f| is positive in some direction. */
@@ -522,6 +530,11 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
         if (!s->curve_tab)
             return AVERROR(ENOMEM);
     }
+    if (new_curve && s->curve_tab_valid && !s->curve_next) {
+        s->curve_next = av_malloc(sizeof(*s->curve_next));
+        if (!s->curve_next)
+            return AVERROR(ENOMEM);
+    }
     /* area timing's counts: a slice per thread, as each slice's counts are
      * summed after the build */
     if (s->timing == PO_TIMING_AREA && !s->area_scratch) {
@@ -533,7 +546,15 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     }
     /* the sampled curve is kept for the commands that move it */
     if (new_curve || !s->curve_tab_valid || (s->spin && !s->curve_tab_theta)) {
-        ff_polaroverture_curve_sample(s->curve_tab, curve, w, h, !!s->spin);
+        /* a new curve goes to a table of its own: one that is too slow to
+         * sample leaves the one in use as it was */
+        POCurve *tab = new_curve && s->curve_tab_valid ? s->curve_next
+                                                        : s->curve_tab;
+        ret = ff_polaroverture_curve_sample(tab, curve, w, h, !!s->spin, ctx);
+        if (ret < 0)
+            return ret;
+        if (tab != s->curve_tab)
+            FFSWAP(POCurve *, s->curve_tab, s->curve_next);
         /* until the masks are built from it, it is not the curve in use */
         s->curve_tab_valid = 0;
         s->curve_tab_theta = !!s->spin;
@@ -609,6 +630,84 @@ static int build_masks(AVFilterContext *ctx, AVExpr *curve, int new_curve)
     av_log(ctx, AV_LOG_DEBUG, "Masks built: curve '%s', center (%g, %g), "
            "reach %g, spin %g\n", s->curve_str, pp.x0, pp.y0, s->reach,
            s->spin);
+    return 0;
+}
+
+/**
+ * The options whose change needs new masks; the others only move the edge,
+ * which every frame sets up anyway.
+ */
+static const char *const geometry_options[] = {
+    "curve", "x0", "y0", "reach", "spin"
+};
+
+static int changes_geometry(const char *option)
+{
+    for (int i = 0; i < FF_ARRAY_ELEMS(geometry_options); i++)
+        if (!strcmp(option, geometry_options[i]))
+            return 1;
+    return 0;
+}
+
+/** Keep the geometry the masks were built with, to go back to it. */
+static int save_built(PolarOvertureContext *s)
+{
+    for (int i = 0; i < FF_ARRAY_ELEMS(geometry_options); i++) {
+        char *value = NULL;
+        int ret = av_opt_get(s, geometry_options[i], 0, (uint8_t **)&value);
+        if (ret < 0)
+            return ret;
+        av_free(s->built[i]);
+        s->built[i] = value;
+    }
+    return 0;
+}
+
+/** Go back to the geometry the masks were built with. */
+static int restore_built(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVExpr *curve = NULL;
+    int ret;
+
+    for (int i = 0; i < FF_ARRAY_ELEMS(geometry_options); i++)
+        if ((ret = av_opt_set(s, geometry_options[i], s->built[i], 0)) < 0)
+            return ret;
+    if ((ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx)) < 0)
+        return ret;
+    FFSWAP(AVExpr *, s->curve, curve);
+    av_expr_free(curve);
+    return 0;
+}
+
+/**
+ * Build the masks for the geometry commands received since the last frame,
+ * once however many they were. A shape that cannot be built (a curve too
+ * slow to sample) is undone: the stream goes on with the masks it had.
+ */
+static int apply_commands(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    int ret;
+
+    if (s->masks_stale) {
+        ret = build_masks(ctx, s->curve, s->curve_changed);
+        s->masks_stale = s->curve_changed = 0;
+        if (ret == AVERROR(ENOMEM))
+            return ret;
+        if (ret < 0) {
+            av_log(ctx, AV_LOG_ERROR, "The shape the commands asked for "
+                   "cannot be built (%s); the previous one is kept\n",
+                   av_err2str(ret));
+            ret = restore_built(ctx);
+        } else {
+            ret = save_built(s);
+        }
+        if (ret < 0)
+            return ret;
+    }
+    /* a soft edge from now on: area timing's codes become the ranks */
+    rank_codes(ctx);
     return 0;
 }
 
@@ -714,8 +813,9 @@ static int config_output(AVFilterLink *outlink)
     ff_polaroverture_mask_dsp_init(&s->mask_dsp);
 
     free_masks(s->masks);
-    if ((ret = build_masks(ctx, s->curve, 1)) < 0)
+    if ((ret = build_masks(ctx, s->curve, 1)) < 0 || (ret = save_built(s)) < 0)
         return ret;
+    s->masks_stale = s->curve_changed = 0;
     for (int i = 0; i < s->nb_masks; i++) {
         size_t tiles = (size_t)s->masks[i].tiles_x * s->masks[i].tiles_y;
 
@@ -1078,6 +1178,8 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a,
     int ret;
 
     check_props(ctx, a, b);
+    if ((ret = apply_commands(ctx)) < 0)
+        return ret;
     out = ff_get_video_buffer(outlink, outlink->w, outlink->h);
     if (!out)
         return AVERROR(ENOMEM);
@@ -1480,106 +1582,43 @@ static int activate(AVFilterContext *ctx)
 #define LIVE_COMMANDS \
     "curve, x0, y0, reach, softness, easing, invert, spin and start"
 
-/** Options a command may change, saved so that a refused value is undone. */
-typedef struct LiveOptions {
-    char *curve, *x0, *y0;
-    double reach, softness, spin;
-    int easing, invert;
-} LiveOptions;
-
-static void free_live(LiveOptions *o)
-{
-    av_freep(&o->curve);
-    av_freep(&o->x0);
-    av_freep(&o->y0);
-}
-
-static int save_live(const PolarOvertureContext *s, LiveOptions *o)
-{
-    *o = (LiveOptions){
-        .curve    = av_strdup(s->curve_str),
-        .x0       = av_strdup(s->x0_str),
-        .y0       = av_strdup(s->y0_str),
-        .reach    = s->reach,
-        .softness = s->softness,
-        .spin     = s->spin,
-        .easing   = s->easing,
-        .invert   = s->invert,
-    };
-    if (!o->curve || !o->x0 || !o->y0) {
-        free_live(o);
-        return AVERROR(ENOMEM);
-    }
-    return 0;
-}
-
-/** Put the saved values back; takes ownership of the saved strings. */
-static void restore_live(PolarOvertureContext *s, LiveOptions *o)
-{
-    FFSWAP(char *, s->curve_str, o->curve);
-    FFSWAP(char *, s->x0_str, o->x0);
-    FFSWAP(char *, s->y0_str, o->y0);
-    s->reach    = o->reach;
-    s->softness = o->softness;
-    s->spin     = o->spin;
-    s->easing   = o->easing;
-    s->invert   = o->invert;
-    free_live(o);
-}
-
 /**
- * Whether a change of the option needs new masks; the others only move the
- * edge, which every frame sets up anyway.
+ * Check a geometry option just set by a command; the masks are built at
+ * the next frame.
  */
-static int changes_geometry(const char *option)
-{
-    static const char *const geometry[] = {
-        "curve", "x0", "y0", "reach", "spin"
-    };
-
-    for (int i = 0; i < FF_ARRAY_ELEMS(geometry); i++)
-        if (!strcmp(option, geometry[i]))
-            return 1;
-    return 0;
-}
-
-/**
- * Parse the curve and, once configured, build its masks; the context
- * changes only on success.
- */
-/* new_curve: the curve option changed */
-static int apply_geometry(AVFilterContext *ctx, int new_curve)
+static int check_geometry(AVFilterContext *ctx, const char *option)
 {
     PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *outlink = ctx->outputs[0];
     AVExpr *curve = NULL;
-    int ret;
+    double value;
+    int ret = 0;
 
-    if (new_curve) {
-        ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx);
-        if (ret < 0)
+    if (!strcmp(option, "curve")) {
+        if ((ret = ff_polaroverture_curve_parse(&curve, s->curve_str, ctx)) < 0)
             return ret;
-    }
-    /* before configuration, config_output builds the masks */
-    if (ctx->outputs[0]->w) {
-        ret = build_masks(ctx, new_curve ? curve : s->curve, new_curve);
-        if (ret < 0) {
-            av_expr_free(curve);
-            return ret;
-        }
-    }
-    if (new_curve) {
         FFSWAP(AVExpr *, s->curve, curve);
         av_expr_free(curve);
+        s->curve_changed = 1;
+    } else if (outlink->w && (!strcmp(option, "x0") || !strcmp(option, "y0"))) {
+        /* before configuration, config_output evaluates them */
+        ret = ff_polaroverture_eval_center(ctx, option,
+                                           option[0] == 'x' ? s->x0_str
+                                                            : s->y0_str,
+                                           outlink->w, outlink->h, &value);
     }
-    return 0;
+    if (ret >= 0)
+        ret = check_reach(ctx, s->reach);
+    s->masks_stale |= ret >= 0;
+    return ret;
 }
 
 static int process_command(AVFilterContext *ctx, const char *cmd,
                            const char *args, char *res, int res_len, int flags)
 {
     PolarOvertureContext *s = ctx->priv;
-    LiveOptions saved;
     const AVOption *opt;
+    char *previous = NULL;
     int ret;
 
     if (!strcmp(cmd, "start")) {
@@ -1601,26 +1640,18 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
         return AVERROR(ENOSYS);
     }
 
-    ret = save_live(s, &saved);
-    if (ret < 0)
+    if ((ret = av_opt_get(s, cmd, 0, (uint8_t **)&previous)) < 0)
         return ret;
     ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags);
-    if (ret >= 0)
-        ret = check_reach(ctx, s->reach);
-    if (ret >= 0 && changes_geometry(cmd))
-        ret = apply_geometry(ctx, !strcmp(cmd, "curve"));
-    if (ret < 0) {
+    if (ret >= 0 && changes_geometry(cmd) &&
+        (ret = check_geometry(ctx, cmd)) < 0)
+        av_opt_set(s, cmd, previous, 0);
+    av_free(previous);
+    if (ret < 0)
         av_log(ctx, AV_LOG_ERROR,
                "Command '%s %s' refused (%s); the previous value is kept\n",
                cmd, args ? args : "", av_err2str(ret));
-        restore_live(s, &saved);
-        return ret;
-    }
-    free_live(&saved);
-    /* a soft edge from now on: area timing's codes become the ranks */
-    if (s->masks[0].codes)
-        rank_codes(ctx);
-    return 0;
+    return ret;
 }
 
 static const AVFilterPad polaroverture_inputs[] = {

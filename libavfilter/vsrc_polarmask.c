@@ -143,7 +143,9 @@ static int config_output(AVFilterLink *outlink)
         ret = AVERROR(ENOMEM);
         goto end;
     }
-    ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h, 0);
+    ret = ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h, 0, ctx);
+    if (ret < 0)
+        goto end;
     ff_polaroverture_mask_dsp_init(&dsp);
     ff_polaroverture_mask_build(&mask, curve, &pp, &dsp,
                                 s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD

@@ -52,3 +52,47 @@ long=$(peak_kb "polaroverture=duration=100")
 check "duration=100 (2475 held frames) in the memory of duration=2 ($long KB, $short KB)" \
     test "$long" -le $((short + 20480))
 
+# --- commands that arrive before the next frame cost one build: a flood of
+# zmq commands rebuilt the masks for each (0.66x at 1080p)
+{
+    printf '0.28 '
+    for i in $(seq 1 60); do printf 'polaroverture x0 %d, ' "$i"; done
+    printf 'polaroverture y0 7, polaroverture curve rose3, polaroverture reach 0.8;\n'
+} > "$WORK/flood.cmd"
+fl="testsrc2=s=$S:r=25:d=0.6,sendcmd=f=$WORK/flood.cmd[a];smptehdbars=s=$S:r=25:d=0.6[b];[a][b]polaroverture=duration=0.4"
+builds=$("$FFMPEG" -nostdin -hide_banner -loglevel debug -filter_complex "$fl" -f null - 2>&1 | grep -c "Masks built")
+check_eq "63 commands before one frame: one build, after the first one" "$builds" 2
+# and the frames are those of the last values
+one="testsrc2=s=$S:r=25:d=0.6,sendcmd=c='0.28 polaroverture x0 60, polaroverture y0 7, polaroverture curve rose3, polaroverture reach 0.8'[a];smptehdbars=s=$S:r=25:d=0.6[b];[a][b]polaroverture=duration=0.4"
+check_eq "after the flood, the frames of its last values" "$(crc_of "$fl")" "$(crc_of "$one")"
+
+# --- a curve's cost is bounded: while(), taylor() and root() are refused,
+# and a curve too slow to sample in 2 s is refused early (one took 92 s,
+# deaf to Ctrl-C, before)
+out=$(ff -filter_complex "${G}polaroverture=curve=while(1\,1)" -f null - 2>&1)
+rc=$?
+check "while() in a curve: a clean error (exit status $rc)" failed_cleanly $rc
+check "while() in a curve: the error says why" sh -c 'echo "$0" | grep -qF "Invalid curve '"'"'while(1,1)'"'"': while() is not allowed in a curve, whose 131074 samples must take a bounded time"' "$out"
+# 4096 sines and cosines an evaluation (a balanced sum: FFmpeg 9.0 parses
+# at most 100 levels): some 15 s for the 65537 samples
+slow=$(awk 'function sum(k) { return k ? "(" sum(k - 1) "+" sum(k - 1) ")" : "sin(theta)*cos(theta)" }
+            BEGIN { printf "%s*0+cos(theta)", sum(12) }')
+printf '%s' "${G}polaroverture=curve=$slow" > "$WORK/slow.graph"
+if [ "$(ff_major)" -ge 8 ]; then script="-/filter_complex $WORK/slow.graph"; else script="-filter_complex_script $WORK/slow.graph"; fi
+start=$(date +%s)
+ff $script -f null - 2>"$WORK/slow.log"
+rc=$?
+took=$(( $(date +%s) - start ))
+check "a curve too slow to sample: a clean error (exit status $rc)" failed_cleanly $rc
+check "a curve too slow to sample: said so" grep -q "The curve is too slow to sample: .* a build may take at most 2 s; simplify the curve" "$WORK/slow.log"
+check "a curve too slow to sample: refused within 4 s (in $took s)" test "$took" -le 4
+# as a command: the stream goes on with the shape it had
+printf '0.2 polaroverture curve %s;\n' "$slow" > "$WORK/slow.cmd"
+ff -filter_complex "testsrc2=s=$S:r=25:d=0.6,sendcmd=f=$WORK/slow.cmd[a];smptehdbars=s=$S:r=25:d=0.6[b];[a][b]polaroverture=duration=0.4" \
+    -bitexact -f framecrc "$WORK/slow.crc" 2>"$WORK/slow-cmd.log"
+rc=$?
+check_eq "a slow curve as a command: the stream goes on (exit status, frames)" "$rc:$(grep -c '^0,' "$WORK/slow.crc")" "0:15"
+check "a slow curve as a command: the previous shape is kept, and said so" \
+    grep -q "The shape the commands asked for cannot be built (Invalid argument); the previous one is kept" "$WORK/slow-cmd.log"
+check_eq "a slow curve as a command: the frames of the shape before" \
+    "$(awk -F', *' '/^0,/ { print $2, $6 }' "$WORK/slow.crc")" "$(crc_of "${G}polaroverture=duration=0.4")"

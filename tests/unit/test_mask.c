@@ -43,7 +43,7 @@ static POCurve *sample(const char *curve, double w, double h)
 
     ck_assert_ptr_nonnull(absf);
     ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL), 0);
-    ff_polaroverture_curve_sample(absf, e, w, h, 1);
+    ck_assert_int_eq(ff_polaroverture_curve_sample(absf, e, w, h, 1, NULL), 0);
     av_expr_free(e);
     return absf;
 }
@@ -256,6 +256,14 @@ START_TEST(test_parse_errors)
     ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "notapreset", NULL), 0);
     ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "W/H*cos(theta)+PI", NULL), 0);
     av_expr_free(e);
+    /* the iterating functions, however spaced, but not names that end in
+     * them or numbers before them */
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "while(1,1)", NULL), AVERROR(EINVAL));
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "1+taylor (theta,1)", NULL), AVERROR(EINVAL));
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "2*root(ld(0)-1, 3)", NULL), AVERROR(EINVAL));
+    ck_assert_str_eq(iterating_function("1e3*root(theta,2)"), "root");
+    ck_assert_ptr_null(iterating_function("sqrt(theta)+2.5root"));
+    ck_assert_ptr_null(iterating_function("0x1f*cos(theta)+st(0,while_)"));
     ck_assert_str_eq(preset_expr("cosec3"), "0.25/sin(3*theta)");
     ck_assert_ptr_null(preset_expr("cosec"));
 }
