@@ -166,7 +166,8 @@ check "a failing piece stops the show, naming its inputs (exit status $rc)" sh -
 check_eq "no temporary files are left behind" "$(ls -A tmp)" ""
 sleep 0.5
 check_eq "and no ffmpeg of its own still runs" "$(pgrep -f "$WORK/tmp/" || true)" ""
-check "--dry-run prints every command: 5 pieces and the join" test "$($show --dry-run s1.png s2.png s3.png -o x.mp4 | wc -l)" -eq 6
+check "--dry-run prints every command: the links, 5 pieces, the join and the rename" \
+    test "$($show --dry-run s1.png s2.png s3.png -o x.mp4 | wc -l)" -eq 11
 # stopped halfway (SIGTERM; Ctrl-C is SIGINT, trapped the same way): the
 # pieces being rendered are stopped and the temporary directory removed
 $show --tmpdir "$WORK/tmp" --jobs 1 --hold 2 --duration 1 --codec ffv1 s1.png s2.png s3.png s1.png s2.png -o stopped.mkv 2>/dev/null &
@@ -179,3 +180,79 @@ rc=$?
 sleep 0.5
 check "while it ran, its pieces were in one directory under --tmpdir" test -n "$during"
 check_eq "stopped by SIGTERM: exit status 143, no temporary files left" "$rc:$(ls -A tmp)" "143:"
+# stopped while the output is being written: no file is left that looks
+# like a show (before, a shorter mkv that still decodes)
+$show --tmpdir "$WORK/tmp" --jobs 1 --hold 2 --duration 1 --codec ffv1 s1.png s2.png s3.png s1.png s2.png -o late.mkv 2>/dev/null &
+pid=$!
+for i in $(seq 1 300); do [ -z "$(ls -A | grep 'late\.mkv')" ] || break; sleep 0.1; done
+writing=$(ls -A | grep 'late\.mkv')
+kill -TERM $pid
+wait $pid
+sleep 0.5
+check "stopped while writing: it was writing (to $writing)" test -n "$writing"
+check_eq "stopped while writing: no output file, complete or not" "$(ls -A | grep -c 'late\.mkv' || true)" 0
+
+# --- any byte in a file name: a name with a newline was split into two
+# ffmpeg arguments (and an existing file overwritten), a % read as an image2
+# pattern, a leading - as an option
+ff -filter_complex "testsrc=s=64x48:d=0.2" victim.mkv
+before=$(cksum < victim.mkv)
+odd=$(printf 'img1.png\nvictim.mkv')
+cp s1.png "$odd"
+$show --hold 1 --duration 0.5 "$odd" s2.png -o "names.mp4" 2>names.log
+rc=$?
+check_eq "a name with a newline: exit status 0, and the file after it is untouched" "$rc:$(cksum < victim.mkv)" "0:$before"
+check "a name with a newline: 1 + 1 + 0.5 = 2.5 s (got $(length names.mp4 format=duration))" near "$(length names.mp4 format=duration)" 2.5
+cp s2.png 'shot%d.png'
+cp s3.png shot1.png
+$show --hold 1 --duration 0.5 'shot%d.png' s1.png -o pattern.mp4 2>/dev/null
+check_eq "a name with %: that file, not an image2 sequence (its size, 640x360, not shot1.png's)" \
+    "$(length pattern.mp4 stream=width,height)" "640,360"
+dashed="-it's \$HOME \\ [1].png"
+cp s1.png "./$dashed"
+$show --hold 1 --duration 0.5 -o "dashed out.mp4" -- "$dashed" s2.png 2>/dev/null
+check_eq "after --, a name with a leading -, quotes, \$ and a backslash: exit status 0, 320x240" \
+    "$?:$(length "dashed out.mp4" stream=width,height)" "0:320,240"
+
+# --- a failed show leaves no file that looks like one: an existing output
+# stays as it was, and nothing is left next to it
+printf 'the old show' > kept.mp4
+$show --codec no_such_codec s1.png s2.png -o kept.mp4 >/dev/null 2>&1
+check_eq "a failed show: the existing output is untouched, no temporary one is left" \
+    "$(cat kept.mp4):$(ls -A | grep -c "^\.polaroverture-slideshow-" || true)" "the old show:0"
+
+# --- the curves: a list splits at the commas outside parentheses, --curve
+# repeats, and each is checked before rendering
+cmd=$($show --dry-run --curve 'max(cos(theta),0.3),circle' --curve rose3 s1.png s2.png s3.png s1.png -o x.mp4)
+# (--dry-run quotes the graph: the curve's own quotes are '\'')
+check_eq "an expression with commas is one curve of a list; --curve again adds to it" \
+    "$(echo "$cmd" | grep -o "curve=[^:]*" | tr '\n' ' ')" "curve='\\''max(cos(theta),0.3)'\\'' curve=circle curve=rose3 "
+$show --hold 0.4 --duration 0.2 --curve 'max(cos(theta),0.3)' s1.png s2.png -o comma.mp4 2>/dev/null
+check_eq "an expression with commas renders" "$?:$(length comma.mp4 stream=width,height)" "0:320,240"
+out=$($show --tmpdir "$WORK/tmp" --curve 'cos,rose3(' s1.png s2.png s3.png -o badcurve.mp4 2>&1)
+rc=$?
+check "a bad curve: named before anything is rendered (exit status $rc)" sh -c \
+    '[ "$1" -eq 1 ] && echo "$0" | grep -q -- "--curve '"'"'rose3('"'"' is not a curve: " && ! echo "$0" | grep -q pieces' "$out" "$rc"
+
+# --- times are whole frames: a rounding is said
+$show --dry-run --duration 0.5 s1.png s2.png -o x.mp4 2>round.log >/dev/null
+check "a duration that is not whole frames: the rounding is warned about" \
+    grep -q -- "--duration 0.5 is 12.5 frames at 25 fps: rounded to 13 (0.52 s)" round.log
+
+# --- a --tmpdir that fills up: said so, with ffmpeg's own error, and
+# nothing left (a 4 MB tmpfs, where mounting one is allowed)
+mkdir -p full
+if mount -t tmpfs -o size=4m tmpfs full 2>/dev/null; then
+    ff -filter_complex "testsrc2=s=1280x720:d=0.04" -frames:v 1 big1.png
+    ff -filter_complex "mandelbrot=s=1280x720" -frames:v 1 big2.png
+    out=$($show --tmpdir "$WORK/full" --codec ffv1 --hold 2 --duration 1 big1.png big2.png big1.png -o full.mkv 2>&1)
+    rc=$?
+    left=$(ls -A full)
+    umount full
+    check "a full --tmpdir: said so (exit status $rc)" sh -c \
+        '[ "$1" -eq 1 ] && echo "$0" | grep -q "no space left in --tmpdir $2"' "$out" "$rc" "$WORK/full"
+    check "a full --tmpdir: ffmpeg's error is kept" sh -c 'echo "$0" | grep -q "No space left on device"' "$out"
+    check_eq "a full --tmpdir: nothing left in it, no output" "$left:$(ls -A | grep -c 'full\.mkv' || true)" ":0"
+else
+    ok "a full --tmpdir # SKIP: cannot mount a tmpfs here"
+fi
