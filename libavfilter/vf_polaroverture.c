@@ -67,9 +67,6 @@ enum Align      { ALIGN_START, ALIGN_PTS };
 /* the second input's queue in align=start beyond this is warned about */
 #define QUEUE_WARN_SECONDS 5
 
-/* checked by check_reach() so that the message shows the value */
-#define REACH_MIN 1e-6
-#define REACH_MAX 1e6
 /* offset=-1: wait for the start command */
 #define OFFSET_WAIT (-AV_TIME_BASE)
 
@@ -169,14 +166,14 @@ static const AVOption polaroverture_options[] = {
     { "y0", "start point row, expression in W, H (may lie outside the frame)",
       OFFSET(y0_str), AV_OPT_TYPE_STRING, { .str = "(H-1)/2" }, 0, 0, TFLAGS },
     { "duration", "length of the transition (> 0)",
-      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0,
+      OFFSET(duration), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 1,
       INT64_MAX / 2, FLAGS },
     { "offset", "start of the transition after the main input's first frame; "
                 "-1: wait for the start command",
       OFFSET(offset), AV_OPT_TYPE_DURATION, { .i64 = 0 }, -1000000,
       INT64_MAX / 2, FLAGS },
     { "reach", "curve scale: R = reach * max(W, H)",
-      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 0, REACH_MAX, TFLAGS },
+      OFFSET(reach), AV_OPT_TYPE_DOUBLE, { .dbl = 1 }, 1e-6, 1e6, TFLAGS },
     PO_TIMING_OPTION(OFFSET(timing), FLAGS),
     { "softness", "edge width as a fraction of the transition, 0 for a hard "
                   "edge",
@@ -275,33 +272,14 @@ static int query_formats(const AVFilterContext *ctx,
 }
 PO_QUERY_FORMATS_CTX(query_formats)
 
-static int check_reach(AVFilterContext *ctx, double reach)
-{
-    if (!(reach >= REACH_MIN && reach <= REACH_MAX)) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid reach %g: it must be between %g "
-               "and %g\n", reach, REACH_MIN, REACH_MAX);
-        return AVERROR(EINVAL);
-    }
-    return 0;
-}
-
 static av_cold int init(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
-    int ret;
 
     if (s->offset < 0 && s->offset != OFFSET_WAIT) {
         av_log(ctx, AV_LOG_ERROR, "Invalid offset %g s: it must be >= 0, or "
                "-1 to wait for the start command\n",
                s->offset / (double)AV_TIME_BASE);
-        return AVERROR(EINVAL);
-    }
-    if ((ret = check_reach(ctx, s->reach)) < 0)
-        return ret;
-
-    if (s->duration <= 0) {
-        av_log(ctx, AV_LOG_ERROR,
-               "Invalid duration %"PRId64" us: it must be > 0\n", s->duration);
         return AVERROR(EINVAL);
     }
     s->start_pts = AV_NOPTS_VALUE;
@@ -1607,8 +1585,6 @@ static int check_geometry(AVFilterContext *ctx, const char *option)
                                                             : s->y0_str,
                                            outlink->w, outlink->h, &value);
     }
-    if (ret >= 0)
-        ret = check_reach(ctx, s->reach);
     s->masks_stale |= ret >= 0;
     return ret;
 }

@@ -99,12 +99,13 @@ for cmd in "duration 2" "timing area" "angle half" "transition fade" "align pts"
     check_eq "refused '$cmd': output as without it" "$(frames_of refused 0 61)" "$(frames_of base 0 61)"
 done
 
-# a refused value is shown as it was given
+# a value out of the option's range is refused by av_opt, naming the range
 printf '%s\n' "0.6 polaroverture reach 1e-7;" > "$WORK/cmds.txt"
 log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel error -filter_complex \
       "testsrc2=s=$S:r=25:d=2,sendcmd=f=$WORK/cmds.txt[a];smptehdbars=s=$S:r=25:d=2[b];[a][b]polaroverture=offset=0.48:duration=0.8" \
       -f null - 2>&1)
-check "refused 'reach 1e-7': the error shows the value" sh -c 'echo "$0" | grep -qF "Invalid reach 1e-07: it must be between 1e-06 and 1e+06"' "$log"
+check "refused 'reach 1e-7': the error names the range" sh -c 'echo "$0" | grep -qF "for parameter '"'"'reach'"'"' out of range [1e-06 - 1e+06]"' "$log"
+check "refused 'reach 1e-7': the command is refused, the value kept" sh -c 'echo "$0" | grep -qF "Command '"'"'reach 1e-7'"'"' refused (Numerical result out of range); the previous value is kept"' "$log"
 
 # a start point so far away that nothing switches before the end is a cut: warned
 log=$("$FFMPEG" -nostdin -y -hide_banner -loglevel warning -filter_complex \

@@ -22,15 +22,18 @@ expect_error "unknown preset or bad expression" \
     "Invalid curve 'spiral': expected a preset (cos, sin2, cos2, cossin, cosec3, circle, cardioid, rose3, rose4, lemniscate) or an expression in theta, W and H" \
     "${G}polaroverture=curve=spiral"
 expect_error "unparsable curve" "Invalid curve 'cos(theta'" "${G}polaroverture=curve=cos(theta"
-expect_error "duration 0" "Invalid duration 0 us: it must be > 0" "${G}polaroverture=duration=0"
-expect_error "negative duration" "for parameter 'duration' out of range" "${G}polaroverture=duration=-1"
+# the limits are the AVOptions': av_opt's message names them
+expect_error "duration 0" "Value 0.000000 for parameter 'duration' out of range [1e-06 - " "${G}polaroverture=duration=0"
+expect_error "negative duration" "Value -1.000000 for parameter 'duration' out of range [1e-06 - " "${G}polaroverture=duration=-1"
 expect_error "NaN centre" "Invalid x0 '0/0': it evaluates to NaN, a finite number of pixels is required" \
     "${G}polaroverture=x0=0/0"
 expect_error "centre with an unknown variable" "Invalid y0 'Z/2': expected an expression in W and H" \
     "${G}polaroverture=y0=Z/2"
-expect_error "reach 0" "Invalid reach 0: it must be between 1e-06 and 1e+06" "${G}polaroverture=reach=0"
-expect_error "reach 1e-7 shows the value" "Invalid reach 1e-07: it must be between 1e-06 and 1e+06" \
+expect_error "reach 0" "Value 0.000000 for parameter 'reach' out of range [1e-06 - 1e+06]" "${G}polaroverture=reach=0"
+expect_error "reach 1e-7" "Value 0.000000 for parameter 'reach' out of range [1e-06 - 1e+06]" \
     "${G}polaroverture=reach=1e-7"
+help=$("$FFMPEG" -hide_banner -h filter=polaroverture 2>&1)
+check "-h filter=polaroverture: reach from 1e-06" sh -c 'echo "$0" | grep -q "reach .*(from 1e-06 to 1e+06)"' "$help"
 expect_error "offset between -1 and 0" \
     "Invalid offset -0.5 s: it must be >= 0, or -1 to wait for the start command" "${G}polaroverture=offset=-0.5"
 expect_error "infinite centre" "Invalid x0 '1/0': it evaluates to +inf, a finite number of pixels is required" \
