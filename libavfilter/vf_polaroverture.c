@@ -1238,7 +1238,7 @@ static int sync_second(AVFilterContext *ctx, int64_t t)
         if (ff_inlink_queued_frames(secondlink)) {
             const AVFrame *next = ff_inlink_peek_frame(secondlink, 0);
             if (s->second_cur && next->pts != AV_NOPTS_VALUE &&
-                second_time(s, to_out(ctx, 1, next->pts)) > t)
+                second_time(s, to_out(ctx, 1, next->pts) + s->in_shift[1]) > t)
                 return 1;
             if ((ret = consume_second(ctx)) < 0)
                 return ret;

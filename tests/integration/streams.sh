@@ -160,3 +160,13 @@ check_eq "align=pts with start at 1.2 s: 31 main, 10 blended, then the copy from
     "$(pts_of "$WORK/ptsstart.crc")" "$(seq 0 99 | tr '\n' ' ')"
 check_eq "align=pts with start: the copy's own frames after the transition" \
     "$(sed -n '42,100p' "$WORK/ptsstart.crc")" "$(sed -n '42,100p' "$WORK/flipped.crc")"
+
+# a backward jump of the second input during the transition: its frames are
+# moved on to follow, so the output is that of the input without the jump
+# (the next frame was compared by its timestamp before the move, and the
+# second input paired one frame late; main at 50 fps looks between frames)
+for align in start pts; do
+    smooth=$(crc_of "testsrc2=s=$S:r=50:d=3[a];testsrc=s=$S:r=25:d=3[b];[a][b]polaroverture=duration=1.6:align=$align")
+    jumped=$(crc_of "testsrc2=s=$S:r=50:d=3[a];testsrc=s=$S:r=25:d=3,settb=1/25,setpts='if(gte(N,10),PTS-5,PTS)'[b];[a][b]polaroverture=duration=1.6:align=$align")
+    check_eq "align=$align: a second input that jumps back mid-transition pairs as without the jump" "$jumped" "$smooth"
+done
