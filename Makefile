@@ -24,12 +24,13 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          libavfilter/x86/*.h libavfilter/x86/*.asm \
                          libavfilter/x86/Makefile) \
               tests/fate/polaroverture.mak tests/checkasm/vf_polaroverture.c \
-              $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-*) \
+              $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-* \
+                         tests/ref/fate/filter-polarswitch-* tests/filtergraphs/polarswitch-*) \
               doc/polaroverture.texi doc/polarmask.texi
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
-    --enable-filter=polaroverture,polarmask,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --enable-filter=polaroverture,polarmask,polarswitch,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
     --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe,pgm \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
@@ -51,7 +52,7 @@ FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
 # the libraries alone, for the fuzzer: nothing else is linked into it
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
     --disable-autodetect --disable-avcodec --disable-avformat --disable-avdevice \
-    --disable-swresample --disable-swscale --enable-filter=polaroverture
+    --disable-swresample --disable-swscale --enable-filter=polaroverture,polarswitch
 
 FFMPEG_CC      ?= gcc
 FFMPEG_TARGETS ?= ffmpeg ffprobe

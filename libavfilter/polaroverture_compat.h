@@ -69,6 +69,10 @@ static inline int ff_slice_pos(int total, int jobnr, int nb_jobs)
 #define ff_set_common_formats2(ctx, cfg_in, cfg_out, formats) \
     ff_set_common_formats((AVFilterContext *)(ctx), formats)
 
+/* the format configurations of pads, where the links hold them */
+#define PO_CFG_IN(ctx, cfg_in, i)   (&(ctx)->inputs[i]->outcfg)
+#define PO_CFG_OUT(ctx, cfg_out, i) (&(ctx)->outputs[i]->incfg)
+
 /* query_formats() is the filter's own, with the later signature */
 #define FILTER_QUERY_FUNC2(func)                                        \
     .formats.query_func = po_query_formats_ctx,                         \
@@ -80,6 +84,8 @@ static int po_query_formats_ctx(AVFilterContext *ctx)                   \
 }
 #else
 #define PO_QUERY_FORMATS_CTX(func)
+#define PO_CFG_IN(ctx, cfg_in, i)   ((cfg_in)[i])
+#define PO_CFG_OUT(ctx, cfg_out, i) ((cfg_out)[i])
 #endif
 
 #endif /* AVFILTER_POLAROVERTURE_COMPAT_H */

@@ -778,8 +778,9 @@ static int check_geometry(AVFilterContext *ctx, PORender *r,
 }
 
 int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
-                                    const char *cmd, const char *args,
-                                    char *res, int res_len, int flags)
+                                    const char *own, const char *cmd,
+                                    const char *args, char *res, int res_len,
+                                    int flags)
 {
     static const char *const commands[] = {
         "curve", "x0", "y0", "reach", "softness", "easing", "invert", "spin"
@@ -789,8 +790,13 @@ int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
 
     for (i = 0; i < FF_ARRAY_ELEMS(commands) && strcmp(cmd, commands[i]); i++)
         ;
-    if (i == FF_ARRAY_ELEMS(commands))
+    if (i == FF_ARRAY_ELEMS(commands)) {
+        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands "
+               "are %s" PO_RENDER_COMMANDS "\n", cmd, args ? args : "",
+               av_opt_find(ctx->priv, cmd, NULL, 0, 0) ? "this option cannot "
+               "change at run time" : "no such command", own);
         return AVERROR(ENOSYS);
+    }
     if ((ret = av_opt_get(ctx->priv, cmd, 0, (uint8_t **)&previous)) < 0)
         return ret;
     ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags);

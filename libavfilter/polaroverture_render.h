@@ -202,11 +202,14 @@ int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
 
 /**
  * A runtime command for the shaping options, taken for the next frame.
- * @return AVERROR(ENOSYS) if cmd is not one of them, else the command's
- *         result (a refused value is logged and undone)
+ * @param own the filter's own commands, for the message of an unknown
+ *            one: "start, " makes "the commands are start, curve, ..."
+ * @return AVERROR(ENOSYS) (logged) if cmd is not one of them, else the
+ *         command's result (a refused value is logged and undone)
  */
 int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
-                                    const char *cmd, const char *args,
-                                    char *res, int res_len, int flags);
+                                    const char *own, const char *cmd,
+                                    const char *args, char *res, int res_len,
+                                    int flags);
 
 #endif /* AVFILTER_POLAROVERTURE_RENDER_H */

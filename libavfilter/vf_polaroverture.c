@@ -653,7 +653,6 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
                            const char *args, char *res, int res_len, int flags)
 {
     PolarOvertureContext *s = ctx->priv;
-    int ret;
 
     if (!strcmp(cmd, "start")) {
         if (s->phase != PHASE_BEFORE) {
@@ -664,14 +663,8 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
         s->start_requested = 1;
         return 0;
     }
-    ret = ff_polaroverture_render_command(ctx, &s->render, cmd, args, res,
-                                          res_len, flags);
-    if (ret == AVERROR(ENOSYS))
-        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands "
-               "are " PO_RENDER_COMMANDS " and start\n", cmd, args ? args : "",
-               av_opt_find(s, cmd, NULL, 0, 0) ? "this option cannot change "
-               "at run time" : "no such command");
-    return ret;
+    return ff_polaroverture_render_command(ctx, &s->render, "start, ", cmd,
+                                           args, res, res_len, flags);
 }
 
 static const AVFilterPad polaroverture_inputs[] = {

@@ -72,5 +72,27 @@ fate-filter-polaroverture-yuva444p16: CMD = framecrc -/filter_complex $(TARGET_P
 fate-filter-polaroverture-yuvj420p: tests/data/filtergraphs/polaroverture-yuvj420p
 fate-filter-polaroverture-yuvj420p: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polaroverture-yuvj420p
 
+# polarswitch: switch and cut sequences driven by sendcmd, with audio, an
+# input that ends, inputs of other rates; the graphs are in
+# tests/filtergraphs/polarswitch-*.
+FATE_POLARSWITCH_TESTS = audio held rates switch
+
+FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLARSWITCH TESTSRC2 SENDCMD SPLIT NEGATE HFLIP TRIM FORMAT, FILE_PROTOCOL) += \
+    $(filter-out fate-filter-polarswitch-audio,$(FATE_POLARSWITCH_TESTS:%=fate-filter-polarswitch-%))
+FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLARSWITCH TESTSRC2 SENDCMD SPLIT NEGATE FORMAT AEVALSRC ARESAMPLE AFORMAT, FILE_PROTOCOL) += \
+    fate-filter-polarswitch-audio
+
+fate-filter-polarswitch-audio: tests/data/filtergraphs/polarswitch-audio
+fate-filter-polarswitch-audio: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarswitch-audio -map "[v]" -map "[a]"
+
+fate-filter-polarswitch-held: tests/data/filtergraphs/polarswitch-held
+fate-filter-polarswitch-held: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarswitch-held
+
+fate-filter-polarswitch-rates: tests/data/filtergraphs/polarswitch-rates
+fate-filter-polarswitch-rates: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarswitch-rates
+
+fate-filter-polarswitch-switch: tests/data/filtergraphs/polarswitch-switch
+fate-filter-polarswitch-switch: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarswitch-switch
+
 FATE_FFMPEG += $(FATE_POLAROVERTURE-yes)
 fate-polaroverture: $(FATE_POLAROVERTURE-yes)

@@ -95,7 +95,7 @@ for cmd in "duration 2" "timing area" "angle half" "transition fade" "align pts"
     awk -F', *' '/^[0-9]/ { print $2, $6 }' "$WORK/refused.txt" > "$WORK/refused.crc"
     if [ "$name" = speed ]; then why="no such command"; else why="this option cannot change at run time"; fi
     check_eq "refused '$cmd': the error says why" "$log" \
-        "Command '$cmd' refused: $why; the commands are curve, x0, y0, reach, softness, easing, invert, spin and start"
+        "Command '$cmd' refused: $why; the commands are start, curve, x0, y0, reach, softness, easing, invert, spin"
     check_eq "refused '$cmd': output as without it" "$(frames_of refused 0 61)" "$(frames_of base 0 61)"
 done
 
