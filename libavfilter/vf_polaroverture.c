@@ -312,7 +312,8 @@ static int consume_second(AVFilterContext *ctx)
 }
 
 /**
- * Make second_cur the last second frame at or before relative time t.
+ * Make second_cur the last second frame at or before relative time t; with
+ * align=pts by the live pairing rule (ff_polaroverture_pair_now()).
  * @return 1 when it is known, 0 when more input is needed (requested),
  *         AVERROR_EOF if the second input ended without any frame
  */
@@ -338,6 +339,14 @@ static int sync_second(AVFilterContext *ctx, int64_t t)
         check_second_eof(ctx);
         if (s->second_eof)
             return s->second_cur ? 1 : AVERROR_EOF;
+        /* a live second input: the main frame does not wait for it longer
+         * than until the next main frame has come */
+        if (s->align == ALIGN_PTS && s->second_cur &&
+            ff_polaroverture_pair_now(second_time(s, s->second_cur->pts),
+                                      PO_DURATION(s->second_cur), t,
+                                      ff_inlink_queued_frames(ctx->inputs[0]) > 0,
+                                      0))
+            return 1;
         ff_inlink_request_frame(secondlink);
         return 0;
     }

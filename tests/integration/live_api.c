@@ -1,0 +1,229 @@
+/*
+ * Live timing through the libavfilter API: frames are pushed into buffer
+ * sources in the order a live stream brings them, and what comes out, and
+ * when, is checked. Prints "ok - ..." / "not ok - ..." lines.
+ * Built in FFmpeg's tree as a tool: tools/live_api.
+ */
+
+#include <stdio.h>
+#include <string.h>
+
+#include "libavfilter/avfilter.h"
+#include "libavfilter/buffersink.h"
+#include "libavfilter/buffersrc.h"
+#include "libavutil/frame.h"
+#include "libavutil/mem.h"
+#include "libavutil/opt.h"
+#include "libavutil/version.h"
+
+static int failures;
+
+static void check(int ok, const char *what)
+{
+    printf("%s - %s\n", ok ? "ok" : "not ok", what);
+    failures += !ok;
+}
+
+typedef struct Graph {
+    AVFilterGraph *graph;
+    AVFilterContext *src[4], *sink, *filter;
+    int nb_src;
+} Graph;
+
+/* nb_src 32x32 gray sources at 25 fps into "filter=args", its first output
+ * into a sink */
+static int make_graph(Graph *g, const char *filter, const char *args,
+                      int nb_src)
+{
+    char buf[128];
+
+    memset(g, 0, sizeof(*g));
+    g->nb_src = nb_src;
+    if (!(g->graph = avfilter_graph_alloc()))
+        return -1;
+    g->graph->nb_threads = 1;
+    for (int i = 0; i < nb_src; i++) {
+        snprintf(buf, sizeof(buf), "in%d", i);
+        if (avfilter_graph_create_filter(&g->src[i], avfilter_get_by_name("buffer"),
+                                         buf, "video_size=32x32:pix_fmt=gray:"
+                                         "time_base=1/25:pixel_aspect=1/1:frame_rate=25",
+                                         NULL, g->graph) < 0)
+            return -1;
+    }
+    if (avfilter_graph_create_filter(&g->sink, avfilter_get_by_name("buffersink"),
+                                     "out", NULL, NULL, g->graph) < 0 ||
+        avfilter_graph_create_filter(&g->filter, avfilter_get_by_name(filter),
+                                     "f", args, NULL, g->graph) < 0)
+        return -1;
+    for (int i = 0; i < nb_src; i++)
+        if (avfilter_link(g->src[i], 0, g->filter, i) < 0)
+            return -1;
+    if (avfilter_link(g->filter, 0, g->sink, 0) < 0 ||
+        avfilter_graph_config(g->graph, NULL) < 0)
+        return -1;
+    return 0;
+}
+
+/* push frame pts of value v into source i */
+static int push(Graph *g, int i, int64_t pts, int v)
+{
+    AVFrame *f = av_frame_alloc();
+    int ret;
+
+    if (!f)
+        return -1;
+    f->format = AV_PIX_FMT_GRAY8;
+    f->width = f->height = 32;
+    f->pts = pts;
+#if LIBAVUTIL_VERSION_INT >= AV_VERSION_INT(58, 2, 100)
+    f->duration = 1;
+#else
+    f->pkt_duration = 1;
+#endif
+    if ((ret = av_frame_get_buffer(f, 0)) >= 0) {
+        for (int y = 0; y < 32; y++)
+            memset(f->data[0] + y * f->linesize[0], v, 32);
+        ret = av_buffersrc_add_frame_flags(g->src[i], f, AV_BUFFERSRC_FLAG_PUSH);
+    }
+    av_frame_free(&f);
+    return ret;
+}
+
+/* the output frames there are now, the graph run for what is ready:
+ * their pts into pts[], the count */
+static int drain(Graph *g, int64_t *pts, int max, int *value)
+{
+    AVFrame *f = av_frame_alloc();
+    int n = 0;
+
+    while (f && av_buffersink_get_frame(g->sink, f) >= 0) {
+        if (n < max) {
+            pts[n] = f->pts;
+            if (value)
+                value[n] = f->data[0][0];
+        }
+        n++;
+        av_frame_unref(f);
+    }
+    av_frame_free(&f);
+    return n;
+}
+
+static void free_graph(Graph *g)
+{
+    avfilter_graph_free(&g->graph);
+}
+
+/* polaroverture, align=pts: a main frame does not wait for a late second
+ * frame longer than until the next main frame */
+static void polaroverture_late_second(void)
+{
+    Graph g;
+    int64_t pts[16];
+    int n;
+
+    if (make_graph(&g, "polaroverture", "duration=0.4:align=pts:transition=fade", 2) < 0) {
+        check(0, "polaroverture: graph");
+        return;
+    }
+    push(&g, 1, 0, 200);
+    push(&g, 0, 0, 10);
+    n = drain(&g, pts, 16, NULL);
+    check(n == 1 && pts[0] == 0, "align=pts: main frame 0 pairs with second frame 0 at once");
+    /* the second input is late: main frames 1 and 2 come first */
+    push(&g, 0, 1, 10);
+    n = drain(&g, pts, 16, NULL);
+    check(n == 0, "align=pts: main frame 1 waits while no later main frame has come");
+    push(&g, 0, 2, 10);
+    n = drain(&g, pts, 16, NULL);
+    check(n == 1 && pts[0] == 1, "align=pts: main frame 1 goes once main frame 2 has come, with the newest second frame");
+    push(&g, 1, 1, 200);
+    push(&g, 1, 2, 200);
+    n = drain(&g, pts, 16, NULL);
+    check(n == 1 && pts[0] == 2, "align=pts: main frame 2 goes as its second frame comes");
+    free_graph(&g);
+}
+
+/* polarswitch: the shown input's frames go out as they come, whatever
+ * the others do; the others are dropped, the newest kept */
+static void polarswitch_live(void)
+{
+    Graph g;
+    int64_t pts[64];
+    int value[64], n, ok;
+    char res[256] = "";
+
+    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.2:transition=fade", 3) < 0) {
+        check(0, "polarswitch: graph");
+        return;
+    }
+    ok = 1;
+    for (int k = 0; k < 20; k++) {
+        push(&g, 0, k, 10);
+        n = drain(&g, pts, 64, value);
+        ok &= n == 1 && pts[0] == k && value[0] == 10;
+    }
+    check(ok, "polarswitch: 20 frames of the shown input, each out as it came, inputs 1 and 2 silent");
+    for (int k = 0; k < 200; k++) {
+        push(&g, 1, k, 100);
+        push(&g, 2, k, 250);
+    }
+    n = drain(&g, pts, 64, value);
+    check(n == 0, "polarswitch: 200 frames of inputs not shown give no output");
+    /* a switch: from the next frame of input 0, paired with input 1's
+     * newest (its frame 199 is far ahead: rebased onto input 0's clock) */
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "1", res, sizeof(res), 0) >= 0,
+          "polarswitch: switch 1 taken");
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "2", res, sizeof(res), 0) < 0 &&
+          strstr(res, "a transition from input 0 to 1 starts at the next frame"),
+          "polarswitch: a second switch before it started is refused, saying why");
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "0", res, sizeof(res), 0) < 0 &&
+          strstr(res, "input 0 is already shown"),
+          "polarswitch: a cut to the shown input is refused, saying why");
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "7", res, sizeof(res), 0) < 0 &&
+          strstr(res, "expected an input from 0 to 2"),
+          "polarswitch: switch 7 of 3 inputs is refused, naming the inputs");
+    push(&g, 0, 20, 10);
+    n = drain(&g, pts, 64, value);
+    check(n == 1 && pts[0] == 20 && value[0] == 10,
+          "polarswitch: the transition's first frame (p = 0) at once, with input 1's newest frame");
+    push(&g, 0, 21, 10);
+    n = drain(&g, pts, 64, value);
+    check(n == 0, "polarswitch: the next outgoing frame waits for input 1 while no later one has come");
+    push(&g, 0, 22, 10);
+    n = drain(&g, pts, 64, value);
+    check(n == 1 && pts[0] == 21 && value[0] > 10 && value[0] < 100,
+          "polarswitch: it goes once the next outgoing frame has come, a mix with input 1's newest frame");
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "2", res, sizeof(res), 0) < 0 &&
+          strstr(res, "a transition from input 0 to 1 runs until 1.000 s"),
+          "polarswitch: a switch during a transition is refused, naming when it ends");
+    /* a cut ends it: input 2's newest frame at once, then its frames */
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "2", res, sizeof(res), 0) >= 0,
+          "polarswitch: a cut during the transition is taken");
+    n = drain(&g, pts, 64, value);
+    check(n == 1 && pts[0] == 22 && value[0] == 250,
+          "polarswitch: after the cut, input 2's newest frame, its timestamp following on");
+    ok = 1;
+    for (int k = 0; k < 10; k++) {
+        push(&g, 2, 200 + k, 250);
+        n = drain(&g, pts, 64, value);
+        ok &= n == 1 && pts[0] == 23 + k && value[0] == 250;
+    }
+    check(ok, "polarswitch: input 2 shown, its frames out as they come, continuing the timestamps");
+    /* input 1 ends; a switch to it is refused */
+    av_buffersrc_close(g.src[1], 300, AV_BUFFERSRC_FLAG_PUSH);
+    push(&g, 2, 210, 250);
+    drain(&g, pts, 64, value);
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "1", res, sizeof(res), 0) < 0 &&
+          strstr(res, "input 1 has ended"),
+          "polarswitch: a switch to an input that ended is refused, saying so");
+    free_graph(&g);
+}
+
+int main(void)
+{
+    av_log_set_level(AV_LOG_QUIET);
+    polaroverture_late_second();
+    polarswitch_live();
+    return failures ? 1 : 0;
+}
