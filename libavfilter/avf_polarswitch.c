@@ -460,20 +460,23 @@ static void rebase(PolarSwitchContext *s, int i, int64_t delta)
 }
 
 /**
- * Input i's frame is about to continue the output's timeline: its own
+ * Input i's frame is about to continue the output's timeline. Its own
  * timestamps are kept if it follows on within a frame and a half of the
- * last output frame (inputs on one clock), else it is rebased to follow on.
- * @return 0 if the frame is a little behind (the next one follows on)
+ * last output frame; a frame behind it, but by less than CLOCK_APART_US,
+ * is of an input on the same clock catching up, and is dropped; else (a
+ * gap, or another clock) the input is rebased to follow on.
+ * @return 0 if the frame is dropped (the next one follows on)
  */
 static int follow_timeline(PolarSwitchContext *s, int i)
 {
     PSInput *in = &s->in[i];
     int64_t step = frame_step(s, i), pts = in->frame->pts;
+    int64_t apart = av_rescale_q(CLOCK_APART_US, AV_TIME_BASE_Q, s->tb);
 
     if (s->last_out == AV_NOPTS_VALUE ||
         (pts > s->last_out && pts <= s->last_out + step * 3 / 2))
         return 1;
-    if (pts <= s->last_out && pts > s->last_out - step * 3 / 2)
+    if (pts <= s->last_out && pts > s->last_out - apart)
         return 0;
     rebase(s, i, s->last_out + step - pts);
     return 1;
@@ -1128,6 +1131,16 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
                  s->nb_inputs - 1);
         return refuse(ctx, res, res_len, cmd, args, why);
     }
+    if (s->incoming >= 0 && strcmp(cmd, "cut")) {
+        if (s->start == AV_NOPTS_VALUE)
+            snprintf(why, sizeof(why), "a transition from input %d to %d "
+                     "starts at the next frame", s->shown, s->incoming);
+        else
+            snprintf(why, sizeof(why), "a transition from input %d to %d "
+                     "runs until %.3f s", s->shown, s->incoming,
+                     seconds(s, s->start + s->duration_pts));
+        return refuse(ctx, res, res_len, cmd, args, why);
+    }
     if (k == s->shown) {
         snprintf(why, sizeof(why), "input %ld is already shown", k);
         return refuse(ctx, res, res_len, cmd, args, why);
@@ -1149,16 +1162,6 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
         s->waiting  = !!s->in[k].frame;
         ff_filter_set_ready(ctx, 100);
         return 0;
-    }
-    if (s->incoming >= 0) {
-        if (s->start == AV_NOPTS_VALUE)
-            snprintf(why, sizeof(why), "a transition from input %d to %d "
-                     "starts at the next frame", s->shown, s->incoming);
-        else
-            snprintf(why, sizeof(why), "a transition from input %d to %d "
-                     "runs until %.3f s", s->shown, s->incoming,
-                     seconds(s, s->start + s->duration_pts));
-        return refuse(ctx, res, res_len, cmd, args, why);
     }
     s->incoming = k;
     s->start    = AV_NOPTS_VALUE;
