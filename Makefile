@@ -26,7 +26,7 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
               tests/fate/polaroverture.mak tests/checkasm/vf_polaroverture.c \
               $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-* \
                          tests/ref/fate/filter-polarswitch-* tests/filtergraphs/polarswitch-*) \
-              doc/polaroverture.texi doc/polarmask.texi
+              doc/polaroverture.texi doc/polarmask.texi doc/polarswitch.texi
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
     --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
@@ -47,7 +47,7 @@ FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
     --enable-zlib --enable-libzmq --enable-libx264 --enable-libx265 --enable-libvpx \
     --enable-libdav1d --enable-libmp3lame --enable-libopus --enable-libvorbis \
     --enable-libwebp --enable-libfreetype --enable-libfontconfig --enable-libharfbuzz \
-    --enable-libfribidi
+    --enable-libfribidi --enable-libsrt --enable-librist
 
 # the libraries alone, for the fuzzer: nothing else is linked into it
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \

@@ -1,5 +1,7 @@
-# Every command line of the examples in doc/polaroverture.texi and
-# doc/polarmask.texi runs, on inputs made here with the names they use.
+# Every command line of the examples in doc/polaroverture.texi,
+# doc/polarmask.texi and doc/polarswitch.texi runs, on inputs made here
+# with the names they use (the live show through an RTMP server, in
+# live_rtmp.sh).
 . "$TOP/tests/integration/lib.sh"
 
 cd "$WORK" || exit 1
@@ -7,11 +9,15 @@ ff -filter_complex "testsrc2=s=800x600:d=0.04" -frames:v 1 a.png
 ff -filter_complex "smptehdbars=s=800x600:d=0.04" -frames:v 1 b.png
 ff -filter_complex "testsrc2=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 first.mp4
 ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
+for i in 0 1 2; do
+    ff -filter_complex "testsrc2=s=320x240:r=25:d=20,hue=h=$((i * 120)),format=yuv420p" -c:v mpeg4 -q:v 5 cam$i.mp4
+done
 
 # the lines between @example and @end example, with @@, @{ and @} unescaped
-cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" | sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
+cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" "$TOP/doc/polarswitch.texi" |
+    sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
-check "the docs have their nine command lines" test "$(wc -l < examples.txt)" -eq 9
+check "the docs have their twelve command lines" test "$(wc -l < examples.txt)" -eq 12
 
 # run_example N LINE: the example's own words, run with the built ffmpeg
 run_example() {
@@ -25,6 +31,9 @@ live=
 while IFS= read -r line; do
     n=$((n + 1))
     case $line in
+        *rtmp://127.0.0.1/live*|*zmqsend\ -b\ tcp://127.0.0.1:5601)
+            ok "example $n: the live show through an RTMP server, run by live_rtmp.sh"
+            continue ;;
         ffmpeg\ *-re\ *zmq*)
             # a live run: it waits, in real time, for the next line's command
             flock 9
@@ -70,15 +79,23 @@ check_eq "the paper's example writes 9 frames" "$(ls frame*.png 2>/dev/null | wc
 check_eq "the fade example writes 9 frames" "$(ls fade*.png 2>/dev/null | wc -l | tr -d ' ')" 9
 check "the polarmask example writes a 16-bit PGM" sh -c 'head -c 20 rose3.pgm | grep -q 65535'
 # main until the start, then all 7 s of the second clip
-for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52 mask-wipe.mp4:7; do
+for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52 mask-wipe.mp4:7 show.mp4:20; do
     got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 "${f%:*}")
     check "${f%:*} lasts ${f#*:} s (got $got)" awk -v g="$got" -v w="${f#*:}" 'BEGIN { exit !(g - w < 0.05 && w - g < 0.05) }'
 done
-# started live about 2 s in: without the command it would wait for the end
-# of the main clip and last 14 s
+# started live about 2 s in, both clips on one clock (align=pts): the
+# second clip's own frames after the transition, to its end at 7 s; without
+# the command the first clip would play to its end (and the output last 14 s)
 got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 live-zmq.mp4)
-check "live-zmq.mp4 started by the command: 7 s of the second clip after 1-6 s of the first (got $got)" \
-    awk -v g="$got" 'BEGIN { exit !(g > 8 && g < 13) }'
+check "live-zmq.mp4 started by the command: the clips' 7 s (got $got)" \
+    awk -v g="$got" 'BEGIN { exit !(g > 6.9 && g < 7.1) }'
+gray_at() { ff -ss 6.5 -i "$1" -frames:v 1 -f rawvideo -pix_fmt gray "$2"; }
+gray_at live-zmq.mp4 out.gray
+gray_at second.mp4 second.gray
+gray_at first.mp4 first.gray
+near=$(rawstat mad out.gray second.gray) far=$(rawstat mad out.gray first.gray)
+check "live-zmq.mp4 at 6.5 s: the second clip's frame (|out - second| $near, |out - first| $far)" \
+    awk -v n="$near" -v f="$far" 'BEGIN { exit !(n < 3 && f > 20) }'
 
 # the manual: FFmpeg's ffmpeg-filters page documents the filter
 make -s -C "$BUILD/ffmpeg" doc/ffmpeg-filters.1 >/dev/null 2>&1
