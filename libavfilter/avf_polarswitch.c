@@ -180,72 +180,6 @@ static double seconds(const PolarSwitchContext *s, int64_t ts)
     return ts * av_q2d(s->tb);
 }
 
-static int config_video(AVFilterLink *outlink);
-static int config_audio(AVFilterLink *outlink);
-
-static av_cold int init(AVFilterContext *ctx)
-{
-    PolarSwitchContext *s = ctx->priv;
-    int ret;
-
-    if (s->map >= s->nb_inputs) {
-        av_log(ctx, AV_LOG_ERROR, "Invalid map %d: there are inputs 0 to "
-               "%d\n", s->map, s->nb_inputs - 1);
-        return AVERROR(EINVAL);
-    }
-    for (int i = 0; i < s->nb_inputs; i++) {
-        AVFilterPad pad = { .type = AVMEDIA_TYPE_VIDEO };
-
-        if (!(pad.name = av_asprintf("in%d", i)) ||
-            (ret = ff_append_inpad_free_name(ctx, &pad)) < 0)
-            return pad.name ? ret : AVERROR(ENOMEM);
-        if (s->audio) {
-            pad.type = AVMEDIA_TYPE_AUDIO;
-            if (!(pad.name = av_asprintf("in%d_audio", i)) ||
-                (ret = ff_append_inpad_free_name(ctx, &pad)) < 0)
-                return pad.name ? ret : AVERROR(ENOMEM);
-        }
-        snprintf(s->in[i].name, sizeof(s->in[i].name), "%d", i);
-        s->in[i].a_pos = AV_NOPTS_VALUE;
-        s->in[i].g0 = s->in[i].g1 = i == s->map;
-    }
-    {
-        AVFilterPad pad = { .name = "v", .type = AVMEDIA_TYPE_VIDEO,
-                            .config_props = config_video };
-        if ((ret = ff_append_outpad(ctx, &pad)) < 0)
-            return ret;
-    }
-    if (s->audio) {
-        AVFilterPad pad = { .name = "a", .type = AVMEDIA_TYPE_AUDIO,
-                            .config_props = config_audio };
-        if ((ret = ff_append_outpad(ctx, &pad)) < 0)
-            return ret;
-    }
-    s->shown = s->map;
-    s->incoming = -1;
-    s->start = AV_NOPTS_VALUE;
-    s->last_out = AV_NOPTS_VALUE;
-    s->a_next = AV_NOPTS_VALUE;
-    s->render.a_name = "outgoing";
-    return ff_polaroverture_render_init(ctx, &s->render);
-}
-
-static av_cold void uninit(AVFilterContext *ctx)
-{
-    PolarSwitchContext *s = ctx->priv;
-
-    ff_polaroverture_render_uninit(&s->render);
-    av_freep(&s->raw);
-    av_freep(&s->zeros);
-    av_freep(&s->mix[0]);
-    av_freep(&s->mix[1]);
-    for (int i = 0; i < s->nb_inputs; i++) {
-        av_frame_free(&s->in[i].frame);
-        av_audio_fifo_free(s->in[i].fifo);
-        s->in[i].fifo = NULL;
-    }
-}
-
 static int query_formats(const AVFilterContext *ctx,
                          AVFilterFormatsConfig **cfg_in,
                          AVFilterFormatsConfig **cfg_out)
@@ -254,13 +188,14 @@ static int query_formats(const AVFilterContext *ctx,
     static const int sample_fmts[] = { AV_SAMPLE_FMT_FLTP, AV_SAMPLE_FMT_S16,
                                        -1 };
     const PolarSwitchContext *s = ctx->priv;
+    AVFilterFormatsConfig *vout = PO_CFG_OUT(ctx, cfg_out, 0);
     AVFilterFormats *pix_fmts = NULL, *fmts, *rates;
     AVFilterChannelLayouts *layouts;
     int ret;
 
     /* one list for every pad of a kind: what they negotiate is common */
     if ((ret = ff_polaroverture_render_formats(&pix_fmts)) < 0 ||
-        (ret = ff_formats_ref(pix_fmts, &PO_CFG_OUT(ctx, cfg_out, 0)->formats)) < 0)
+        (ret = ff_formats_ref(pix_fmts, &vout->formats)) < 0)
         return ret;
     for (int i = 0; i < s->nb_inputs; i++) {
         int v = s->audio ? 2 * i : i;
@@ -352,6 +287,69 @@ static int config_audio(AVFilterLink *outlink)
             return AVERROR(ENOMEM);
     }
     return 0;
+}
+
+static av_cold int init(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+    int ret;
+
+    if (s->map >= s->nb_inputs) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid map %d: there are inputs 0 to "
+               "%d\n", s->map, s->nb_inputs - 1);
+        return AVERROR(EINVAL);
+    }
+    for (int i = 0; i < s->nb_inputs; i++) {
+        AVFilterPad pad = { .type = AVMEDIA_TYPE_VIDEO };
+
+        if (!(pad.name = av_asprintf("in%d", i)) ||
+            (ret = ff_append_inpad_free_name(ctx, &pad)) < 0)
+            return pad.name ? ret : AVERROR(ENOMEM);
+        if (s->audio) {
+            pad.type = AVMEDIA_TYPE_AUDIO;
+            if (!(pad.name = av_asprintf("in%d_audio", i)) ||
+                (ret = ff_append_inpad_free_name(ctx, &pad)) < 0)
+                return pad.name ? ret : AVERROR(ENOMEM);
+        }
+        snprintf(s->in[i].name, sizeof(s->in[i].name), "%d", i);
+        s->in[i].a_pos = AV_NOPTS_VALUE;
+        s->in[i].g0 = s->in[i].g1 = i == s->map;
+    }
+    {
+        AVFilterPad pad = { .name = "v", .type = AVMEDIA_TYPE_VIDEO,
+                            .config_props = config_video };
+        if ((ret = ff_append_outpad(ctx, &pad)) < 0)
+            return ret;
+    }
+    if (s->audio) {
+        AVFilterPad pad = { .name = "a", .type = AVMEDIA_TYPE_AUDIO,
+                            .config_props = config_audio };
+        if ((ret = ff_append_outpad(ctx, &pad)) < 0)
+            return ret;
+    }
+    s->shown = s->map;
+    s->incoming = -1;
+    s->start = AV_NOPTS_VALUE;
+    s->last_out = AV_NOPTS_VALUE;
+    s->a_next = AV_NOPTS_VALUE;
+    s->render.a_name = "outgoing";
+    return ff_polaroverture_render_init(ctx, &s->render);
+}
+
+static av_cold void uninit(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+
+    ff_polaroverture_render_uninit(&s->render);
+    av_freep(&s->raw);
+    av_freep(&s->zeros);
+    av_freep(&s->mix[0]);
+    av_freep(&s->mix[1]);
+    for (int i = 0; i < s->nb_inputs; i++) {
+        av_frame_free(&s->in[i].frame);
+        av_audio_fifo_free(s->in[i].fifo);
+        s->in[i].fifo = NULL;
+    }
 }
 
 /* ---- the video ---- */
