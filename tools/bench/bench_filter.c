@@ -6,6 +6,7 @@
  *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS
  *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS CMD ARG ARG2
  *   bench_filter memcpy BYTES ITERATIONS
+ *   bench_filter switch WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS
  *
  * Prints one line: "frame_ms init_ms", or "memcpy_ms". With a command, the
  * frames alternate between frames after no command and frames after the
@@ -14,6 +15,15 @@
  * a frame at most has them: "frame_ms init_ms command_ms delay_median_ms
  * delay_max_ms", command_ms the median time of the command itself, delay
  * what a frame after a command took beyond the median frame without one.
+ *
+ * switch: polarswitch with two inputs, a frame on each per output frame:
+ * "pass_ms null_ms blend_ms po_blend_ms switch_ms delay_ms latency_max_ms":
+ * the median frame outside a transition, the same through the null filter
+ * (a bare pass-through), a frame in a transition at p = 0.5 and the same
+ * through polaroverture, the switch command itself, what the frame after
+ * it took beyond a frame outside a transition, and the longest time from
+ * a frame pushed to its output frame outside a transition (the latency
+ * the filter adds).
  */
 
 #include <stdio.h>
@@ -98,6 +108,143 @@ static double push_pull(AVFilterContext **src, AVFilterContext *sink,
     return (av_gettime_relative() - t0) / 1000.0;
 }
 
+/* a graph of nb_in buffer sources into "name=opts" and a sink */
+static AVFilterGraph *make_graph(const char *name, const char *opts, int nb_in,
+                                 int w, int h, enum AVPixelFormat fmt,
+                                 int threads, AVFilterContext **src,
+                                 AVFilterContext **sink)
+{
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *f;
+    char args[256];
+    int ret;
+
+    if (!graph)
+        die("graph", AVERROR(ENOMEM));
+    graph->nb_threads = threads;
+    snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=1/1000:pixel_aspect=1/1",
+             w, h, fmt);
+    for (int i = 0; i < nb_in; i++)
+        if ((ret = avfilter_graph_create_filter(&src[i], avfilter_get_by_name("buffer"),
+                                                NULL, args, NULL, graph)) < 0)
+            die("buffer", ret);
+    if ((ret = avfilter_graph_create_filter(sink, avfilter_get_by_name("buffersink"),
+                                            "out", NULL, NULL, graph)) < 0 ||
+        (ret = avfilter_graph_create_filter(&f, avfilter_get_by_name(name), "f",
+                                            opts, NULL, graph)) < 0)
+        die(name, ret);
+    for (int i = 0; i < nb_in; i++)
+        if ((ret = avfilter_link(src[i], 0, f, i)) < 0)
+            die("links", ret);
+    if ((ret = avfilter_link(f, 0, *sink, 0)) < 0 ||
+        (ret = avfilter_graph_config(graph, NULL)) < 0)
+        die("configuration", ret);
+    return graph;
+}
+
+/* one frame at pts on each of nb_in inputs through the graph, in ms */
+static double push_pull_n(AVFilterContext **src, int nb_in, AVFilterContext *sink,
+                          AVFrame **in, AVFrame *out, int64_t pts)
+{
+    int64_t t0 = av_gettime_relative();
+    int ret;
+
+    for (int k = 0; k < nb_in; k++) {
+        in[k]->pts = pts;
+        /* the first frame lasts to half-way: polaroverture does not count
+         * a jump in the main input's timestamps as time of the transition */
+        in[k]->duration = pts ? 1 : 50000;
+        if ((ret = av_buffersrc_add_frame_flags(src[k], in[k],
+                                                AV_BUFFERSRC_FLAG_KEEP_REF)) < 0)
+            die("push", ret);
+    }
+    if ((ret = av_buffersink_get_frame(sink, out)) < 0)
+        die("pull", ret);
+    av_frame_unref(out);
+    return (av_gettime_relative() - t0) / 1000.0;
+}
+
+/* polarswitch against a bare pass-through and polaroverture */
+static int bench_switch(int w, int h, enum AVPixelFormat fmt, int threads,
+                        int iters, const char *opts)
+{
+    AVFilterContext *src[2], *sink;
+    AVFilterGraph *graph;
+    AVFrame *in[2] = { make_frame(w, h, fmt, 1), make_frame(w, h, fmt, 2) };
+    AVFrame *out = av_frame_alloc();
+    double *t = av_malloc_array(iters, sizeof(*t));
+    double *c = av_malloc_array(iters, sizeof(*c));
+    double pass, null, blend, po_blend, latency = 0, delay;
+    char buf[512];
+    int64_t pts = 0, t0;
+    int ret;
+
+    if (!out || !t || !c)
+        die("frames", AVERROR(ENOMEM));
+    /* the jump to half-way is warned about */
+    av_log_set_level(AV_LOG_ERROR);
+    /* outside a transition, each frame's time is the latency it sees */
+    snprintf(buf, sizeof(buf), "%s:duration=100", opts);
+    graph = make_graph("polarswitch", buf, 2, w, h, fmt, threads, src, &sink);
+    for (int i = 0; i < iters; i++) {
+        t[i] = push_pull_n(src, 2, sink, in, out, pts++);
+        latency = FFMAX(latency, t[i]);
+    }
+    pass = median(t, iters);
+    /* in a transition of 100 s, half-way */
+    if ((ret = avfilter_graph_send_command(graph, "f", "switch", "1", NULL, 0, 0)) < 0)
+        die("switch", ret);
+    push_pull_n(src, 2, sink, in, out, pts);
+    pts += 50000;
+    for (int i = 0; i < iters; i++)
+        t[i] = push_pull_n(src, 2, sink, in, out, pts++);
+    blend = median(t, iters);
+    avfilter_graph_free(&graph);
+
+    /* switches: a command, the frame after it, a cut back, frames */
+    graph = make_graph("polarswitch", buf, 2, w, h, fmt, threads, src, &sink);
+    pts = 0;
+    for (int i = 0; i < iters; i++) {
+        const char *to = i & 1 ? "0" : "1";
+
+        push_pull_n(src, 2, sink, in, out, pts++);
+        t0 = av_gettime_relative();
+        if ((ret = avfilter_graph_send_command(graph, "f", "switch", to, NULL, 0, 0)) < 0)
+            die("switch", ret);
+        c[i] = (av_gettime_relative() - t0) / 1000.0;
+        t[i] = c[i] + push_pull_n(src, 2, sink, in, out, pts++) - pass;
+        push_pull_n(src, 2, sink, in, out, pts++);
+        /* the cut to the incoming input ends the transition */
+        if ((ret = avfilter_graph_send_command(graph, "f", "cut", to, NULL, 0, 0)) < 0)
+            die("cut", ret);
+        push_pull_n(src, 2, sink, in, out, pts++);
+    }
+    delay = median(t, iters);
+    avfilter_graph_free(&graph);
+
+    graph = make_graph("null", NULL, 1, w, h, fmt, threads, src, &sink);
+    for (int i = 0; i < iters; i++)
+        t[i] = push_pull_n(src, 1, sink, in, out, i);
+    null = median(t, iters);
+    avfilter_graph_free(&graph);
+
+    graph = make_graph("polaroverture", buf, 2, w, h, fmt, threads, src, &sink);
+    push_pull_n(src, 2, sink, in, out, 0);
+    for (int i = 0; i < iters; i++)
+        t[i] = push_pull_n(src, 2, sink, in, out, 50000 + i);
+    po_blend = median(t, iters);
+    avfilter_graph_free(&graph);
+
+    printf("%.4f %.4f %.4f %.4f %.4f %.4f %.4f\n", pass, null, blend, po_blend,
+           median(c, iters), delay, latency);
+    av_frame_free(&in[0]);
+    av_frame_free(&in[1]);
+    av_frame_free(&out);
+    av_free(t);
+    av_free(c);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     AVFilterGraph *graph;
@@ -129,6 +276,13 @@ int main(int argc, char **argv)
         }
         printf("%.4f\n", median(times, iters));
         return 0;
+    }
+    if (argc == 8 && !strcmp(argv[1], "switch")) {
+        fmt = av_get_pix_fmt(argv[4]);
+        if (fmt == AV_PIX_FMT_NONE || atoi(argv[6]) <= 0)
+            die("arguments", AVERROR(EINVAL));
+        return bench_switch(atoi(argv[2]), atoi(argv[3]), fmt, atoi(argv[5]),
+                            atoi(argv[6]), argv[7]);
     }
     if (argc != 7 && argc != 10) {
         fprintf(stderr, "usage: see the comment at the top of bench_filter.c\n");
