@@ -129,7 +129,8 @@ int64_t ff_polaroverture_input_step(const POInput *in, AVRational tb)
         return in->last_duration;
     if (known_rate(rate))
         return FFMAX(1, av_rescale_q(1, av_inv_q(rate), tb));
-    return 1;
+    /* no duration and no rate (setpts clears both): the last distance */
+    return in->last_gap > 0 ? in->last_gap : 1;
 }
 
 static double seconds(AVRational tb, int64_t ts)
@@ -167,6 +168,8 @@ static void follow_on(AVFilterContext *ctx, POInput *in, AVFrame *f,
                    "forward by %.3f s at %.3f s%s\n", in->name,
                    seconds(tb, gap - step), seconds(tb, last), jump_note);
             *jump = gap - step;
+        } else {
+            in->last_gap = gap;
         }
     }
     in->last_pts = f->pts;

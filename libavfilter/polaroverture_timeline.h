@@ -75,6 +75,7 @@ typedef struct POInput {
     const char *name;           ///< in messages: "main", "input 1", ...
     int64_t last_pts;           ///< output time base, AV_NOPTS_VALUE at first
     int64_t last_duration;
+    int64_t last_gap;           ///< from the frame before, when it went on
     int64_t shift;              ///< added after a backward jump
 } POInput;
 
