@@ -124,8 +124,13 @@ typedef struct PolarSwitchContext {
      */
     int handover;
     int waiting;                ///< the shown input's frame waits for output
-    int held_back;              ///< the shown input was not asked, once
-    int a_held_back;            ///< the same for its audio
+    /**
+     * the inputs that count were not asked in the last activation (held
+     * back), or are not in this one (holding), for the lagging video and
+     * audio inputs asked instead; one round for the video and the audio
+     */
+    int held_back, holding;
+    AVFilterLink *asked[2];
     int audio_at_video;         ///< the audio waits for the video to go on
     int64_t last_out;           ///< the last output frame's pts
     int64_t out_end;            ///< and its end
@@ -359,18 +364,20 @@ enum { HANDOVER_NONE, HANDOVER_CUT, HANDOVER_SWITCH };
 /**
  * The output waits for input next's next frame. Inputs that are not
  * behind the output are not asked: the frames of ffmpeg's inputs (live
- * ones) are pushed and come unasked. The sources of a filter graph give
- * frames only when asked, and of two asked at once the same one always
- * answers first, which kept the others from ever running: the shown input
- * is asked only once those behind it have answered, or have not in a
- * round (then they are pushed ones, stalled), so that in a graph of
- * sources all inputs move on together.
+ * ones) are pushed and come unasked. Of the inputs that are behind, only
+ * the one furthest behind is asked, and the shown one not in that round:
+ * the sources of a filter graph give frames only when asked, and ffmpeg
+ * reads the input asked most often, the first of a tie, so that two
+ * asked at once kept the later one from ever running. A round in which
+ * the lagging input has not answered (a pushed one that stalls) asks the
+ * shown input too, at the next activation (a frame that came, or the
+ * output's demand).
  */
 static void request_all(AVFilterContext *ctx, int next, int force)
 {
     PolarSwitchContext *s = ctx->priv;
     AVFilterLink *wanted = s->in[next].v.link;
-    int behind = 0;
+    int lagging = -1;
 
     /* the video is asked for as the output asks for it (or the audio
      * waits for it): the audio's sources get their turn */
@@ -378,21 +385,23 @@ static void request_all(AVFilterContext *ctx, int next, int force)
         return;
 
     for (int i = 0; i < s->nb_inputs; i++) {
-        AVFilterLink *link = s->in[i].v.link;
-        if (i == next || s->in[i].status || ff_inlink_queued_frames(link))
+        const AVFrame *frame = s->in[i].frame;
+        if (i == next || s->in[i].status || ff_inlink_queued_frames(s->in[i].v.link) ||
+            (frame && frame->pts >= s->last_out))
             continue;
-        if (!s->in[i].frame || s->in[i].frame->pts < s->last_out) {
-            ff_inlink_request_frame(link);
-            behind++;
+        /* no frame yet is furthest behind */
+        if (lagging < 0 || (s->in[lagging].frame &&
+                            (!frame || frame->pts < s->in[lagging].frame->pts)))
+            lagging = i;
+    }
+    if (lagging >= 0) {
+        ff_inlink_request_frame(s->in[lagging].v.link);
+        if (!s->held_back) {
+            s->holding  = 1;
+            s->asked[0] = s->in[lagging].v.link;
+            return;
         }
     }
-    if (behind && !s->held_back) {
-        s->held_back = 1;
-        /* after the sources asked (ready 100), unless they have answered */
-        ff_filter_set_ready(ctx, 50);
-        return;
-    }
-    s->held_back = 0;
     if (!s->in[next].status && !ff_inlink_queued_frames(wanted))
         ff_inlink_request_frame(wanted);
 }
@@ -621,13 +630,14 @@ static void end_transition(PolarSwitchContext *s)
 
 /**
  * The input whose next frame moves the video on: the shown one; once it
- * has ended, the incoming one or the first that goes on; -1 if none.
+ * has ended, the incoming one or the first that goes on (the incoming
+ * one's last frame is then held); -1 if none.
  */
 static int video_driver(const PolarSwitchContext *s)
 {
     if (!input_ended(s, s->shown))
         return s->shown;
-    if (s->incoming >= 0)
+    if (s->incoming >= 0 && !input_ended(s, s->incoming))
         return s->incoming;
     for (int i = 0; i < s->nb_inputs; i++)
         if (!input_ended(s, i))
@@ -780,7 +790,7 @@ static int drain_others(AVFilterContext *ctx)
         if (i == s->shown || i == s->incoming)
             continue;
         while ((ret = take_video(ctx, i)) > 0)
-            s->held_back = 0;
+            ;
         if (ret < 0)
             return ret;
     }
@@ -881,7 +891,6 @@ static int take_audio(AVFilterContext *ctx, int i)
         ret = av_audio_fifo_write(in->fifo, (void **)frame->extended_data,
                                   frame->nb_samples);
         av_frame_free(&frame);
-        s->a_held_back = 0;
         if (ret < 0)
             return ret;
         /* bounded: what runs this far ahead goes */
@@ -919,34 +928,42 @@ static int audio_counts(const PSInput *in, int64_t a, int64_t b)
 
 /**
  * Ask for the audio up to sample need, as request_all() does for the
- * video: the inputs that count are asked once those that do not and are
- * behind have answered (or have not, in a round).
+ * video: the input furthest behind of those that do not count is asked
+ * first; those that count once it has answered (or has not, in a round).
  */
 static void request_audio(AVFilterContext *ctx, int64_t need)
 {
     PolarSwitchContext *s = ctx->priv;
-    int behind = 0;
 
     for (int pass = 0; pass < 2; pass++) {
+        int64_t least = INT64_MAX;
+        int lagging = -1;
+
         for (int i = 0; i < s->nb_inputs; i++) {
             const PSInput *in = &s->in[i];
             AVFilterLink *link = audio_link(ctx, i);
-            int64_t have = in->a_pos == AV_NOPTS_VALUE ? s->a_next :
+            int64_t have = in->a_pos == AV_NOPTS_VALUE ? INT64_MIN :
                            in->a_pos + av_audio_fifo_size(in->fifo);
 
             if (in->a_ended || ff_inlink_queued_frames(link) || have >= need ||
                 audio_counts(in, s->a_next, need) != pass)
                 continue;
-            ff_inlink_request_frame(link);
-            behind += !pass;
+            if (pass) {
+                ff_inlink_request_frame(link);
+            } else if (have < least) {
+                least   = have;
+                lagging = i;
+            }
         }
-        if (!pass && behind && !s->a_held_back) {
-            s->a_held_back = 1;
-            ff_filter_set_ready(ctx, 50);
-            return;
+        if (lagging >= 0) {
+            ff_inlink_request_frame(audio_link(ctx, lagging));
+            if (!s->held_back) {
+                s->holding  = 1;
+                s->asked[1] = audio_link(ctx, lagging);
+                return;
+            }
         }
     }
-    s->a_held_back = 0;
 }
 
 /**
@@ -974,7 +991,8 @@ static int step_audio(AVFilterContext *ctx)
     s->audio_at_video = n <= 0 || (n < AUDIO_CHUNK && !s->out_ended);
     if (s->audio_at_video)
         return 0;
-    if (s->nb_events && s->events[0].at <= s->a_next) {
+    /* all that are due: two switches on one frame must not leave n = 0 */
+    while (s->nb_events && s->events[0].at <= s->a_next) {
         apply_event(s, &s->events[0]);
         memmove(s->events, s->events + 1, --s->nb_events * sizeof(*s->events));
     }
@@ -1052,7 +1070,7 @@ static int step_audio(AVFilterContext *ctx)
 
 /* ---- the filter ---- */
 
-static int activate(AVFilterContext *ctx)
+static int step_all(AVFilterContext *ctx)
 {
     PolarSwitchContext *s = ctx->priv;
     AVFilterLink *vout = ctx->outputs[0];
@@ -1103,6 +1121,25 @@ static int activate(AVFilterContext *ctx)
         (next = video_driver(s)) >= 0)
         request_all(ctx, next, 1);
     return 0;
+}
+
+static int activate(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+    int ret;
+
+    /* a lagging input that answered ends the round: the next may hold */
+    for (int i = 0; i < 2; i++)
+        if (s->asked[i] && ff_inlink_queued_frames(s->asked[i]))
+            s->held_back = 0;
+    s->asked[0] = s->asked[1] = NULL;
+    ret = step_all(ctx);
+
+    /* a round held back: the next activation asks the inputs that count
+     * (not a ready of our own: ffmpeg must first read the lagging input) */
+    s->held_back = s->holding;
+    s->holding   = 0;
+    return ret;
 }
 
 /** Refuse a command, saying why in the log and in its reply. */

@@ -2,7 +2,8 @@
  * libFuzzer target: the bytes choose a pixel format, frame sizes (1x1 and odd
  * ones included), frame counts, time bases, an option string (with a curve
  * expression made of the input) and runtime commands; a two-source graph with
- * polaroverture then runs to its end. Anything but a clean success or a clean
+ * polaroverture then runs to its end. Inputs that start with 0xFF are a
+ * polarswitch graph instead (fuzz_polarswitch()). Anything but a clean success or a clean
  * error is a finding: the sanitizers report memory errors and UB, libFuzzer
  * crashes, hangs and leaks.
  */
@@ -14,9 +15,11 @@
 #include "libavfilter/avfilter.h"
 #include "libavfilter/buffersink.h"
 #include "libavfilter/buffersrc.h"
+#include "libavutil/channel_layout.h"
 #include "libavutil/frame.h"
 #include "libavutil/log.h"
 #include "libavutil/pixdesc.h"
+#include "libavutil/samplefmt.h"
 
 typedef struct Input {
     const uint8_t *data;
@@ -98,6 +101,118 @@ static void fill(AVFrame *f, Input *in)
     }
 }
 
+/* EOF on an input's video and, if it has one, its audio */
+static int end_input(AVFilterContext *video, AVFilterContext *audio)
+{
+    int ret = av_buffersrc_add_frame(video, NULL);
+
+    return ret < 0 || !audio ? ret : av_buffersrc_add_frame(audio, NULL);
+}
+
+/*
+ * polarswitch: 2 to 4 video inputs, with audio or not, frames pushed in an
+ * order the bytes choose (an input ahead, stalled, ending early), and
+ * switch, cut and shape commands among them.
+ */
+static int fuzz_polarswitch(Input *in)
+{
+    static const char *const cmds[][2] = { { "switch", "1" }, { "switch", "0" }, { "cut", "2" },
+        { "cut", "1" }, { "switch", "3" }, { "switch", "x" }, { "curve", "rose3" }, { "x0", "1e35" },
+        { "softness", "0.4" }, { "spin", "3" }, { "cut", "0" }, { "reach", "0.2" } };
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *vsrc[4] = { NULL }, *asrc[4] = { NULL }, *vsink = NULL, *asink = NULL, *ps;
+    int n = 2 + byte(in) % 3, audio = byte(in) & 1, w = 1 + byte(in) % 24, h = 1 + byte(in) % 24;
+    int ended[4] = { 0 }, count[4] = { 0 }, acount[4] = { 0 };
+    enum AVSampleFormat afmt = byte(in) & 1 ? AV_SAMPLE_FMT_S16 : AV_SAMPLE_FMT_FLTP;
+    char args[256];
+    AVFrame *frame = NULL;
+
+    if (!graph)
+        return 0;
+    graph->nb_threads = 1 + byte(in) % 2;
+    snprintf(args, sizeof(args), "inputs=%d:audio=%d:duration=%d:curve=%s:softness=%g:map=%d",
+             n, audio, 1 + (int)(byte(in) % 5) * 40000, curves[byte(in) % FF_ARRAY_ELEMS(curves)],
+             (byte(in) % 4) / 4.0, byte(in) % n);
+    if (!(ps = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("polarswitch"), "ps")) ||
+        avfilter_init_str(ps, args) < 0)
+        goto end;
+    for (int i = 0; i < n; i++) {
+        snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=1/%d:pixel_aspect=1/1",
+                 w, h, AV_PIX_FMT_YUV420P, i && byte(in) % 4 == 0 ? 50 : 25);
+        if (avfilter_graph_create_filter(&vsrc[i], avfilter_get_by_name("buffer"), NULL, args, NULL, graph) < 0 ||
+            avfilter_link(vsrc[i], 0, ps, audio ? 2 * i : i) < 0)
+            goto end;
+        if (!audio)
+            continue;
+        snprintf(args, sizeof(args), "sample_rate=8000:sample_fmt=%s:channel_layout=mono:time_base=1/8000",
+                 av_get_sample_fmt_name(afmt));
+        if (avfilter_graph_create_filter(&asrc[i], avfilter_get_by_name("abuffer"), NULL, args, NULL, graph) < 0 ||
+            avfilter_link(asrc[i], 0, ps, 2 * i + 1) < 0)
+            goto end;
+    }
+    if (avfilter_graph_create_filter(&vsink, avfilter_get_by_name("buffersink"), NULL, NULL, NULL, graph) < 0 ||
+        avfilter_link(ps, 0, vsink, 0) < 0 ||
+        (audio && (avfilter_graph_create_filter(&asink, avfilter_get_by_name("abuffersink"), NULL, NULL, NULL, graph) < 0 ||
+                   avfilter_link(ps, 1, asink, 0) < 0)) ||
+        avfilter_graph_config(graph, NULL) < 0)
+        goto end;
+    if (!(frame = av_frame_alloc()))
+        goto end;
+    for (int step = 0; step < 60 && in->pos < in->size; step++) {
+        int i = byte(in) % n, op = byte(in) % 16;
+
+        if (op == 0 && !ended[i]) {
+            if (end_input(vsrc[i], asrc[i]) < 0)
+                goto end;
+            ended[i] = 1;
+        } else if (op < 3) {
+            int c = byte(in) % FF_ARRAY_ELEMS(cmds);
+            avfilter_graph_send_command(graph, "ps", cmds[c][0], cmds[c][1], NULL, 0, 0);
+        } else if (!ended[i]) {
+            /* now and then a frame out of order or of another size */
+            frame->format = AV_PIX_FMT_YUV420P;
+            frame->width  = byte(in) % 32 ? w : w + 1;
+            frame->height = h;
+            frame->pts    = count[i]++ * (byte(in) % 8 ? 1 : -3);
+            if (av_frame_get_buffer(frame, 0) < 0)
+                goto end;
+            fill(frame, in);
+            if (av_buffersrc_add_frame(vsrc[i], frame) < 0)
+                goto end;
+            av_frame_unref(frame);
+            if (audio) {
+                frame->format      = afmt;
+                frame->sample_rate = 8000;
+                frame->nb_samples  = 1 + byte(in) % 400;
+                av_channel_layout_default(&frame->ch_layout, 1);
+                frame->pts = acount[i];
+                acount[i] += frame->nb_samples;
+                if (av_frame_get_buffer(frame, 0) < 0)
+                    goto end;
+                memset(frame->data[0], byte(in), frame->nb_samples * av_get_bytes_per_sample(afmt));
+                if (av_buffersrc_add_frame(asrc[i], frame) < 0)
+                    goto end;
+                av_frame_unref(frame);
+            }
+        }
+        while (av_buffersink_get_frame(vsink, frame) >= 0)
+            av_frame_unref(frame);
+        while (asink && av_buffersink_get_frame(asink, frame) >= 0)
+            av_frame_unref(frame);
+    }
+    for (int i = 0; i < n; i++)
+        if (!ended[i] && end_input(vsrc[i], asrc[i]) < 0)
+            goto end;
+    while (av_buffersink_get_frame(vsink, frame) >= 0)
+        av_frame_unref(frame);
+    while (asink && av_buffersink_get_frame(asink, frame) >= 0)
+        av_frame_unref(frame);
+end:
+    av_frame_free(&frame);
+    avfilter_graph_free(&graph);
+    return 0;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     Input in = { data, size, 0 };
@@ -116,6 +231,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     av_log_set_level(AV_LOG_QUIET);
     if (!graph)
         return 0;
+    /* inputs starting with 0xFF are polarswitch's */
+    if (size && data[0] == 0xFF) {
+        avfilter_graph_free(&graph);
+        in.pos = 1;
+        return fuzz_polarswitch(&in);
+    }
     graph->nb_threads = 1 + byte(&in) % 3;
 
     expression(&in, expr, sizeof(expr));

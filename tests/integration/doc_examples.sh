@@ -9,8 +9,11 @@ ff -filter_complex "testsrc2=s=800x600:d=0.04" -frames:v 1 a.png
 ff -filter_complex "smptehdbars=s=800x600:d=0.04" -frames:v 1 b.png
 ff -filter_complex "testsrc2=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 first.mp4
 ff -filter_complex "smptehdbars=s=320x240:r=25:d=7,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
-for i in 0 1 2; do
-    ff -filter_complex "testsrc2=s=320x240:r=25:d=20,hue=h=$((i * 120)),format=yuv420p" -c:v mpeg4 -q:v 5 cam$i.mp4
+# three cameras that look different (filters of the minimal build only)
+i=0
+for cam in testsrc2 testsrc smptehdbars; do
+    ff -filter_complex "$cam=s=320x240:r=25:d=20,format=yuv420p" -c:v mpeg4 -q:v 5 cam$i.mp4
+    i=$((i + 1))
 done
 
 # the lines between @example and @end example, with @@, @{ and @} unescaped
@@ -96,6 +99,16 @@ gray_at first.mp4 first.gray
 near=$(rawstat mad out.gray second.gray) far=$(rawstat mad out.gray first.gray)
 check "live-zmq.mp4 at 6.5 s: the second clip's frame (|out - second| $near, |out - first| $far)" \
     awk -v n="$near" -v f="$far" 'BEGIN { exit !(n < 3 && f > 20) }'
+
+# the show: each stretch from the camera the script names, at the same
+# time of that camera (the cameras are on one clock)
+for at in 3:0 7:1 12:2 18:0; do
+    t=${at%:*} cam=${at#*:}
+    ff -ss "$t" -i show.mp4 -frames:v 1 -f rawvideo -pix_fmt gray show.gray
+    ff -ss "$t" -i cam$cam.mp4 -frames:v 1 -f rawvideo -pix_fmt gray cam.gray
+    check "show.mp4 at $t s: camera $cam's frame (|show - cam$cam| $(rawstat mad show.gray cam.gray))" \
+        awk -v d="$(rawstat mad show.gray cam.gray)" 'BEGIN { exit !(d < 3) }'
+done
 
 # the manual: FFmpeg's ffmpeg-filters page documents the filter
 make -s -C "$BUILD/ffmpeg" doc/ffmpeg-filters.1 >/dev/null 2>&1

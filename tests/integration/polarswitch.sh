@@ -8,7 +8,7 @@ S=96x64
 # is (about 78), negated (about 178) and dark (about 16)
 SRC="testsrc2=s=$S:r=25:d=4,format=yuv420p"
 three() {   # COMMANDS OPTIONS: the graph of three inputs
-    echo "$SRC,sendcmd=c='$1',split=3[a][b][c];[b]negate[b2];[c]lutyuv=y=val/3[c2];[a][b2][c2]polarswitch=inputs=3:$2"
+    echo "$SRC,sendcmd=c='$1',split=3[a][b][c];[b]negate[b2];[c]lut=y=val/3[c2];[a][b2][c2]polarswitch=inputs=3:$2"
 }
 # the mean luma of each output frame, rounded
 lumas() {
@@ -74,14 +74,15 @@ check "17 inputs: av_opt names the range" sh -c 'echo "$0" | grep -qF "for param
 # over exactly the transition
 AG="$SRC,sendcmd=c='1 polarswitch switch 1; 3 polarswitch cut 0',split[a][b];[b]negate[b2];
 sine=f=440:d=4:r=48000[x];sine=f=2000:d=4:r=48000[y];[a][x][b2][y]polarswitch=audio=1:duration=1[v][au]"
-ff -filter_complex "$AG" -map "[v]" -map "[au]" -c:v mpeg4 -c:a pcm_s16le "$WORK/av.mkv"
-dur() { "$FFPROBE" -v error -select_streams "$1" -show_entries packet=pts_time,duration_time -of csv=p=0 "$WORK/av.mkv" |
+ff -filter_complex "$AG" -map "[v]" -map "[au]" -c:v mpeg4 -c:a pcm_s16le "$WORK/av.mov"
+dur() { "$FFPROBE" -v error -select_streams "$1" -show_entries packet=pts_time,duration_time -of csv=p=0 "$WORK/av.mov" |
         awk -F, '$1 + $2 > e { e = $1 + $2 } END { printf "%.3f", e }'; }
 check "audio and video both 4 s, within a frame (video $(dur v), audio $(dur a))" \
     awk -v v="$(dur v)" -v a="$(dur a)" 'BEGIN { exit !(v == 4 && a > 3.96 && a < 4.04) }'
 # the tone in a window: the share of zero crossings of 2000 Hz (of 440 Hz)
 tone() {
-    ff -ss "$1" -t 0.1 -i "$WORK/av.mkv" -map 0:a -f s16le -ac 1 - | od -An -v -td2 -w2 |
+    ff -ss "$1" -t 0.1 -i "$WORK/av.mov" -map 0:a -ac 1 -c:a pcm_s16le -fflags +bitexact -f wav - |
+        tail -c +45 | od -An -v -td2 -w2 |
         awk 'NR > 1 && ($1 < 0) != (l < 0) { z++ } { l = $1 } END { printf "%d", z / 2 / 0.1 }'
 }
 t1=$(tone 0.5) t2=$(tone 1.45) t3=$(tone 2.5) t4=$(tone 3.5)
