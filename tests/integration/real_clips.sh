@@ -23,14 +23,14 @@ clip a30.mkv 30 testsrc2
 clip b23976.mkv 24000/1001 smptehdbars
 ff -f lavfi -i testsrc2=s=320x240 -frames:v 1 still.png
 
-# the README's command lines in "Using it", continuation lines joined
+# the README's command lines in "Examples", continuation lines joined
 readme_lines() {
-    sed -n '/^## Using it$/,/^## /p' "$TOP/README.md" |
+    sed -n '/^## Examples$/,/^## /p' "$TOP/README.md" |
         awk '/\\$/ { sub(/\\$/, ""); buf = buf $0; next } { print buf $0; buf = "" }' |
         sed -n 's/^ *\(build\/bin\/ffmpeg .*\)/\1/p' | sed 's/  */ /g'
 }
-line=$(readme_lines | head -n 1)
-check "the README has its usage line" test -n "$line"
+line=$(readme_lines | grep -v 'acrossfade\|polarswitch' | head -n 1)
+check "the README has its line for different frame rates" test -n "$line"
 
 # frames SECONDS-FROM RATE FILE: video frames of FILE at or after SECONDS-FROM
 frames_from() {
@@ -90,7 +90,7 @@ check_eq "a still and a 30 fps clip: mpeg4 output, 300 frames at 30 fps" \
     "$?:$(count_of out-still-mpeg4.mp4):$(rate_of r_frame_rate out-still-mpeg4.mp4)" "0:300:30/1"
 
 # the README's audio recipe: total audio length equals total video length
-audio=$(readme_lines | grep acrossfade)
+audio=$(readme_lines | grep acrossfade | head -n 1)
 check "the README has its audio recipe" test -n "$audio"
 cmd=$(echo "$audio" | sed "s|build/bin/ffmpeg|\"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error|;
                            s|first.mp4|a30.mp4|; s|second.mp4|b23976.mp4|")

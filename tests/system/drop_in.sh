@@ -11,11 +11,11 @@ probe() { "$FFPROBE" -v error "$@"; }
 # --- ffmpeg -filters: the system's list plus exactly the two filters
 /usr/bin/ffmpeg -hide_banner -filters >system.filters 2>&1
 "$sysbin/ffmpeg" -hide_banner -filters >dropin.filters 2>&1
-check_eq "ffmpeg -filters: the drop-in adds polaroverture and polarmask, nothing else" \
+check_eq "ffmpeg -filters: the drop-in adds polaroverture, polarmask and polarswitch, nothing else" \
     "$(diff system.filters dropin.filters | sed -n 's/^> *[^ ]* *\([a-z0-9_]*\) .*/\1/p' | tr '\n' ' ')$(diff system.filters dropin.filters | grep -c '^<')" \
-    "polaroverture polarmask 0"
-check_eq "ffmpeg -filters: as many filters as the system's plus 2" \
-    "$(grep -c -- '->' dropin.filters)" "$(($(grep -c -- '->' system.filters) + 2))"
+    "polaroverture polarmask polarswitch 0"
+check_eq "ffmpeg -filters: as many filters as the system's plus 3" \
+    "$(grep -c -- '->' dropin.filters)" "$(($(grep -c -- '->' system.filters) + 3))"
 # the library itself: same soname, same exported symbols and versions
 syslib=$(sed -n 's/^library //p' "$SYSTEM/system.txt")
 exports() { objdump -T "$1" | awk '$2 == "g" && $(NF - 1) ~ /^LIBAV/ { print $(NF - 1), $NF }' | sort; }
@@ -48,6 +48,24 @@ check_eq "system ffmpeg: the output's streams" \
 ff -i a.mp4 -i b.mp4 -filter_complex "$graph" -an -bitexact -f framecrc own.crc
 check "system ffmpeg: the transition's frames, as the project's build (CRC of each of $(crcs own.crc | wc -l) frames)" \
     test -n "$(crcs own.crc)" -a "$(crcs dropin.crc)" = "$(crcs own.crc)"
+# the mixer too: a switch and a cut, with audio, as the project's build (in
+# one graph: ffmpeg's own inputs would come as its threads push them)
+mix="testsrc2=s=320x180:r=25:d=3,format=yuv420p[v0];sine=f=440:d=3[a0];
+smptehdbars=s=320x180:r=30:d=3,format=yuv420p[v1];sine=f=660:d=3[a1];
+[v0][a0][v1][a1]polarswitch=audio=1:duration=0.6[v][a];[v]sendcmd=c='0.8 polarswitch switch 1; 2 polarswitch cut 0'[vs]"
+"$sysbin/ffmpeg" -nostdin -y -v error -filter_complex "$mix" -map '[vs]' -map '[a]' \
+    -bitexact -f framecrc dropin-mix.crc
+ff -filter_complex "$mix" -map '[vs]' -map '[a]' -bitexact -f framecrc own-mix.crc
+# (0.8 + 0.6 s of the first at 25 fps, 0.6 s of the second at 30, 1 s of
+# the first: 78 frames)
+vcrcs() { awk -F', *' '$1 == 0 { print $6 }' "$1"; }
+check "system ffmpeg: polarswitch's video as the project's build (CRC of each of $(vcrcs own-mix.crc | wc -l) frames)" \
+    test "$(vcrcs own-mix.crc | wc -l)" -eq 78 -a "$(vcrcs dropin-mix.crc)" = "$(vcrcs own-mix.crc)"
+# (the audio's samples differ in their last bit between FFmpeg versions,
+# from sine and the conversion to s16 on)
+acount() { grep -c '^1,' "$1"; }
+check_eq "system ffmpeg: polarswitch's audio, as many frames as the project's build" \
+    "$(acount dropin-mix.crc)" "$(acount own-mix.crc)"
 check_eq "system ffmpeg: H.264 out has every frame" \
     "$(probe -count_frames -select_streams v -show_entries stream=nb_read_frames -of csv=p=0 out.mp4)" \
     "$(crcs own.crc | wc -l)"
