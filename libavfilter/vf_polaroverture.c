@@ -86,6 +86,7 @@ typedef struct PolarOvertureContext {
     AVFrame *main_last;         ///< last main frame, held if main ends early
     AVFrame *second_cur;        ///< second frame paired with the current time
     int main_eof, second_eof;
+    int main_status, second_status; ///< as the inputs ended (AVERROR_EOF or an error)
     int64_t main_eof_pts;
     int64_t second_eof_pts;
     int64_t last_out_pts;
@@ -287,6 +288,7 @@ static void check_second_eof(AVFilterContext *ctx)
     if (!s->second_eof &&
         ff_inlink_acknowledge_status(ctx->inputs[1], &status, &pts)) {
         s->second_eof = 1;
+        s->second_status = status;
         s->second_eof_pts = to_out(ctx, 1, pts) + s->in[1].shift;
     }
 }
@@ -368,6 +370,19 @@ static int next_second(AVFilterContext *ctx)
         return AVERROR_EOF;
     ff_inlink_request_frame(ctx->inputs[1]);
     return 0;
+}
+
+/**
+ * The output's status once it ends: an input's error, if one ended with an
+ * error (as xfade forwards it), else EOF.
+ */
+static int end_status(const PolarOvertureContext *s)
+{
+    if (s->main_eof && s->main_status != AVERROR_EOF)
+        return s->main_status;
+    if (s->second_eof && s->second_status != AVERROR_EOF)
+        return s->second_status;
+    return AVERROR_EOF;
 }
 
 /**
@@ -469,7 +484,7 @@ static int activate_after(AVFilterContext *ctx)
         return pass_second(ctx, frame);
     }
     if (s->second_eof) {
-        ff_outlink_set_status(outlink, AVERROR_EOF, end_pts(s));
+        ff_outlink_set_status(outlink, end_status(s), end_pts(s));
         return 0;
     }
     FF_FILTER_FORWARD_WANTED(outlink, ctx->inputs[1]);
@@ -513,7 +528,7 @@ static int activate_main_ended(AVFilterContext *ctx)
         /* no main frame at all: the output is the second input */
         ret = next_second(ctx);
         if (ret == AVERROR_EOF) {
-            ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
+            ff_outlink_set_status(outlink, end_status(s), s->main_eof_pts);
             return 0;
         }
         if (ret <= 0)
@@ -546,7 +561,7 @@ static int activate_main_ended(AVFilterContext *ctx)
         if (!s->second_cur) {
             av_log(ctx, AV_LOG_WARNING,
                    "The second input ended without any frame\n");
-            ff_outlink_set_status(outlink, AVERROR_EOF, s->main_eof_pts);
+            ff_outlink_set_status(outlink, end_status(s), s->main_eof_pts);
             return 0;
         }
         /* both inputs have ended: hold both last frames to finish, up to
@@ -593,6 +608,7 @@ static int activate(AVFilterContext *ctx)
         if (!s->main_pending &&
             ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
             s->main_eof = 1;
+            s->main_status = status;
             s->main_eof_pts = to_out(ctx, 0, pts) + s->in[0].shift;
         }
     }
@@ -627,7 +643,7 @@ static int activate(AVFilterContext *ctx)
         if (ret == AVERROR_EOF) {
             av_log(ctx, AV_LOG_WARNING,
                    "The second input ended without any frame\n");
-            ff_outlink_set_status(outlink, AVERROR_EOF, frame->pts);
+            ff_outlink_set_status(outlink, end_status(s), frame->pts);
             return 0;
         }
         if (ret <= 0)

@@ -1,7 +1,8 @@
 /*
  * Live timing through the libavfilter API: frames are pushed into buffer
  * sources in the order a live stream brings them, and what comes out, and
- * when, is checked. Prints "ok - ..." / "not ok - ..." lines.
+ * when, is checked; and an input that fails, whose error must reach the
+ * output. Prints "ok - ..." / "not ok - ..." lines.
  * Built in FFmpeg's tree as a tool: tools/live_api.
  */
 
@@ -11,6 +12,8 @@
 #include "libavfilter/avfilter.h"
 #include "libavfilter/buffersink.h"
 #include "libavfilter/buffersrc.h"
+#include "libavfilter/filters.h"
+#include "libavfilter/polaroverture_compat.h"
 #include "libavutil/frame.h"
 #include "libavutil/mem.h"
 #include "libavutil/opt.h"
@@ -24,6 +27,37 @@ static void check(int ok, const char *what)
     failures += !ok;
 }
 
+/* A pass-through filter whose input, when it ends, fails: its output ends
+ * with AVERROR(EIO), as a source that fails would. */
+static int failing_activate(AVFilterContext *ctx)
+{
+    AVFilterLink *inlink = ctx->inputs[0], *outlink = ctx->outputs[0];
+    AVFrame *frame;
+    int64_t pts;
+    int ret, status;
+
+    FF_FILTER_FORWARD_STATUS_BACK(outlink, inlink);
+    if ((ret = ff_inlink_consume_frame(inlink, &frame)) != 0)
+        return ret < 0 ? ret : ff_filter_frame(outlink, frame);
+    if (ff_inlink_acknowledge_status(inlink, &status, &pts)) {
+        ff_outlink_set_status(outlink, AVERROR(EIO), pts);
+        return 0;
+    }
+    FF_FILTER_FORWARD_WANTED(outlink, inlink);
+    return FFERROR_NOT_READY;
+}
+
+static const AVFilterPad failing_pads[] = {
+    { .name = "default", .type = AVMEDIA_TYPE_VIDEO },
+};
+
+static const PO_FILTER failing = {
+    PO_PUBLIC(name) = "failing",
+    .activate       = failing_activate,
+    FILTER_INPUTS(failing_pads),
+    FILTER_OUTPUTS(failing_pads),
+};
+
 typedef struct Graph {
     AVFilterGraph *graph;
     AVFilterContext *src[4], *sink, *filter;
@@ -31,9 +65,9 @@ typedef struct Graph {
 } Graph;
 
 /* nb_src 32x32 gray sources at 25 fps into "filter=args", its first output
- * into a sink */
+ * into a sink; source number fail (if not -1) through the failing filter */
 static int make_graph(Graph *g, const char *filter, const char *args,
-                      int nb_src)
+                      int nb_src, int fail)
 {
     char buf[128];
 
@@ -55,9 +89,21 @@ static int make_graph(Graph *g, const char *filter, const char *args,
         avfilter_graph_create_filter(&g->filter, avfilter_get_by_name(filter),
                                      "f", args, NULL, g->graph) < 0)
         return -1;
-    for (int i = 0; i < nb_src; i++)
-        if (avfilter_link(g->src[i], 0, g->filter, i) < 0)
+    for (int i = 0; i < nb_src; i++) {
+        AVFilterContext *src = g->src[i];
+        if (i == fail) {
+#if LIBAVFILTER_VERSION_MAJOR >= 11
+            const AVFilter *f = &failing.p;
+#else
+            const AVFilter *f = &failing;
+#endif
+            if (avfilter_graph_create_filter(&src, f, "failing", NULL, NULL, g->graph) < 0 ||
+                avfilter_link(g->src[i], 0, src, 0) < 0)
+                return -1;
+        }
+        if (avfilter_link(src, 0, g->filter, i) < 0)
             return -1;
+    }
     if (avfilter_link(g->filter, 0, g->sink, 0) < 0 ||
         avfilter_graph_config(g->graph, NULL) < 0)
         return -1;
@@ -122,7 +168,7 @@ static void polaroverture_late_second(void)
     int64_t pts[16];
     int n;
 
-    if (make_graph(&g, "polaroverture", "duration=0.4:align=pts:transition=fade", 2) < 0) {
+    if (make_graph(&g, "polaroverture", "duration=0.4:align=pts:transition=fade", 2, -1) < 0) {
         check(0, "polaroverture: graph");
         return;
     }
@@ -153,7 +199,7 @@ static void polarswitch_live(void)
     int value[64], n, ok;
     char res[256] = "";
 
-    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.2:transition=fade", 3) < 0) {
+    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.2:transition=fade", 3, -1) < 0) {
         check(0, "polarswitch: graph");
         return;
     }
@@ -220,10 +266,50 @@ static void polarswitch_live(void)
     free_graph(&g);
 }
 
+/* The input numbered fail ends in an error: the output ends with it, after
+ * every frame (as xfade forwards an input's status) */
+static void input_error(const char *filter, const char *args, int fail)
+{
+    char what[160];
+    AVFrame *frame;
+    Graph g;
+    int ret, n = 0;
+
+    if (make_graph(&g, filter, args, 2, fail) < 0) {
+        check(0, "input error: the graph is made");
+        free_graph(&g);
+        return;
+    }
+    for (int k = 0; k < 10; k++) {
+        push(&g, 0, k, 10);
+        push(&g, 1, k, 240);
+    }
+    av_buffersrc_close(g.src[0], 10, AV_BUFFERSRC_FLAG_PUSH);
+    av_buffersrc_close(g.src[1], 10, AV_BUFFERSRC_FLAG_PUSH);
+    if (!(frame = av_frame_alloc()))
+        return;
+    while ((ret = av_buffersink_get_frame(g.sink, frame)) >= 0) {
+        n++;
+        av_frame_unref(frame);
+    }
+    av_frame_free(&frame);
+    snprintf(what, sizeof(what), "%s=%s: input %d fails with EIO: %d frames, then "
+             "the output ends with it (got %s)", filter, args, fail, n, av_err2str(ret));
+    check(ret == AVERROR(EIO) && n > 0, what);
+    free_graph(&g);
+}
+
 int main(void)
 {
     av_log_set_level(AV_LOG_QUIET);
     polaroverture_late_second();
     polarswitch_live();
+    /* the transition from 0.2 s to 0.36 s, then the second fails at its end */
+    input_error("polaroverture", "offset=0.2:duration=0.16", 1);
+    /* the main input fails during the transition (its last frame is held) */
+    input_error("polaroverture", "offset=0.2:duration=1", 0);
+    /* the main input ends before the transition, the second fails */
+    input_error("polaroverture", "offset=1:duration=0.2", 1);
+    input_error("polarswitch", "duration=0.2", 0);
     return failures ? 1 : 0;
 }
