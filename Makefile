@@ -52,7 +52,8 @@ FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
 # the libraries alone, for the fuzzer: nothing else is linked into it
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
     --disable-autodetect --disable-avcodec --disable-avformat --disable-avdevice \
-    --disable-swresample --disable-swscale --enable-filter=polaroverture,polarswitch
+    --disable-swresample --disable-swscale --enable-filter=$(LIBS_FILTERS)
+LIBS_FILTERS ?= polaroverture,polarswitch
 
 FFMPEG_CC      ?= gcc
 FFMPEG_TARGETS ?= ffmpeg ffprobe
@@ -193,6 +194,7 @@ help:
 	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
 	@echo "make check-valgrind  a subset under valgrind"
 	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"
+	@echo "make check-alone     polarmask and polarswitch linked and run without polaroverture"
 	@echo "make system         a drop-in libavfilter for the installed FFmpeg ($(SYSTEM_BUILDDIR)/lib)"
 	@echo "                     and wrappers that run the system's programs with it ($(SYSTEM_BUILDDIR)/bin)"
 	@echo "make install-system  that library in $(SYSTEM_LIBDIR), wrappers $(PREFIX)/bin/polaroverture-ffmpeg, ..."
@@ -258,6 +260,18 @@ fuzz:
 	clang -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -I$(FUZZ_BUILDDIR)/ffmpeg \
 	    -o $(FUZZ_BUILDDIR)/fuzz_polaroverture tests/fuzz/fuzz_polaroverture.c \
 	    $(FUZZ_BUILDDIR)/ffmpeg/libavfilter/libavfilter.a $(FUZZ_BUILDDIR)/ffmpeg/libavutil/libavutil.a -lm -pthread
+
+# polarmask and polarswitch without polaroverture, whose objects they share:
+# every other configuration has all three
+.PHONY: check-alone
+ALONE_BUILDDIR := build/alone
+check-alone:
+	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ALONE_BUILDDIR) PROFILE=fuzz \
+	    LIBS_FILTERS=polarmask,polarswitch FFMPEG_TARGETS="libavutil/libavutil.a libavfilter/libavfilter.a"
+	@if $(FFMPEG_CC) -I$(ALONE_BUILDDIR)/ffmpeg -o $(ALONE_BUILDDIR)/filters_alone tests/integration/filters_alone.c \
+	    $(ALONE_BUILDDIR)/ffmpeg/libavfilter/libavfilter.a $(ALONE_BUILDDIR)/ffmpeg/libavutil/libavutil.a -lm -pthread; then \
+	    $(ALONE_BUILDDIR)/filters_alone; \
+	else echo "not ok - polarmask and polarswitch link without polaroverture"; echo "0 passed, 1 failed"; exit 1; fi
 
 # the regressions once each, then $(FUZZ_TIME) s of fuzzing from the seeds
 fuzz-run: fuzz
