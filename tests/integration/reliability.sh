@@ -36,7 +36,11 @@ check_eq "x0 1e35 as a runtime command: the stream goes on (exit status, frames)
 ff -f lavfi -i testsrc2=s=320x240:r=25:d=1 -c:v mpeg4 "$WORK/one.mp4"
 ff -f lavfi -i smptehdbars=s=320x240:r=25:d=1 -c:v mpeg4 "$WORK/two.mp4"
 start=$(date +%s)
-n=$( (ulimit -v 4000000; ff -i "$WORK/one.mp4" -i "$WORK/two.mp4" -filter_complex "polaroverture=duration=1000000000" \
+# (ASan reserves terabytes of address space: no limit under sanitizers,
+# where the next check's peak RSS is the bound)
+vlimit=4000000
+[ -z "${POLAROVERTURE_SANITIZED:-}" ] || vlimit=unlimited
+n=$( (ulimit -v $vlimit; ff -i "$WORK/one.mp4" -i "$WORK/two.mp4" -filter_complex "polaroverture=duration=1000000000" \
      -frames:v 40 -f framecrc -) | grep -c '^0,')
 rc=$?
 took=$(( $(date +%s) - start ))
