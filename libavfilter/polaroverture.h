@@ -36,7 +36,7 @@
  * B's weight is smoothstep((k - code) / d), that is
  * smoothstep((q (1 + s) - T) / s) with k = q (1 + s) and d = s in code
  * units; invert gives 1 - that. Every step fits 16-bit lanes.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 28.
+ * x86/vf_polaroverture.asm reads it (its struc PORamp).
  */
 typedef struct PORamp {
     int k;              ///< code at which the weight reaches 0

@@ -177,7 +177,7 @@ typedef struct POMask {
  * the center, for the threshold kernels. They work in single precision, C
  * and SIMD alike, in the order ff_polaroverture_row_threshold() gives, so
  * that both return the same codes.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 48.
+ * x86/vf_polaroverture.asm reads it (its struc POCodeRow).
  */
 typedef struct POCodeRow {
     float dx0;          ///< dx of the row's sample 0
@@ -313,7 +313,7 @@ static av_always_inline unsigned ff_polaroverture_code_spread(float t)
 
 /**
  * A turning curve's steps in lanes directions at once.
- * x86/vf_polaroverture.asm reads the fields at offsets 0 to 103.
+ * x86/vf_polaroverture.asm reads it (its struc POSpinSteps).
  */
 typedef struct POSpinSteps {
     /** theta table positions of the directions at p = 0 */

@@ -25,6 +25,46 @@
 
 %include "libavutil/x86/x86util.asm"
 
+; the C structs the kernels read (polaroverture.h, polaroverture_mask.h;
+; x86/vf_polaroverture_init.c asserts the same offsets)
+struc PORamp
+    .k:           resd 1
+    .d:           resd 1
+    .m:           resd 1
+    .scale:       resd 1
+    .shift:       resd 1
+    .invert:      resd 1
+    .start_above: resd 1
+    .start_below: resd 1
+endstruc
+
+struc POCodeRow
+    .dx0:         resd 1
+    .step:        resd 1
+    .dy2:         resd 1
+    .ady:         resd 1
+    .num_x:       resd 1
+    .num_y:       resd 1
+    .inv_radius:  resd 1
+    .base:        resd 1
+    .quarter:     resd 1
+    .rho_scale:   resd 1
+    .rho_last:    resd 1
+    .rho_stride:  resd 1
+    .finite:      resd 1
+endstruc
+
+struc POSpinSteps
+    .u0:          resq 8
+    .turn:        resq 1
+    .steps:       resd 1
+    .size:        resd 1
+    .enough:      resq 1
+    .rho_step:    resq 1
+    .rhos:        resd 1
+    .lanes:       resd 1
+endstruc
+
 SECTION_RODATA 64
 
 ; 16 lanes where the AVX-512 kernels read them
@@ -277,11 +317,11 @@ cglobal polaroverture_blend_uniform_%1, 5, 9, 13, dst, a, b, weight, width, \
 %macro BLEND_RAMP 1
 cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
                                              x, t0, t1, t2
-    vpbroadcastw  m8, [rampq + 24]
-    vpbroadcastw  m9, [rampq + 28]
-    vpbroadcastw m10, [rampq + 4]
-    vpbroadcastw m11, [rampq + 8]
-    movd        xm14, [rampq + 16]
+    vpbroadcastw  m8, [rampq + PORamp.start_above]
+    vpbroadcastw  m9, [rampq + PORamp.start_below]
+    vpbroadcastw m10, [rampq + PORamp.d]
+    vpbroadcastw m11, [rampq + PORamp.m]
+    movd        xm14, [rampq + PORamp.shift]
 %if %1 <= 14
     mova         m13, [pw_32767]
 %else
@@ -289,7 +329,7 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
 %endif
     ; inverted, B's weight is 2^15 - w: the C reference's mix of A and B by
     ; 2^15 - w is exactly its mix of B and A by w
-    cmp    dword [rampq + 20], 0
+    cmp    dword [rampq + PORamp.invert], 0
     je .no_invert
     xchg          aq, bq
 .no_invert:
@@ -343,15 +383,15 @@ cglobal polaroverture_blend_ramp_%1, 6, 10, 15, dst, a, b, codes, ramp, width, \
     NEXT_VECTOR_THEN_TAIL t2q
     ; the weight of one code, in t2
     movzx        t0d, word [codesq + 2 * xq]
-    mov          t1d, [rampq]
+    mov          t1d, [rampq + PORamp.k]
     sub          t1d, t0d
     xor          t0d, t0d
     test         t1d, t1d
     cmovs        t1d, t0d
-    cmp          t1d, [rampq + 4]
-    cmova        t1d, [rampq + 4]       ; u
-    imul         t1d, [rampq + 12]
-    imul         t1d, [rampq + 8]       ; below 2^32: the low half is exact
+    cmp          t1d, [rampq + PORamp.d]
+    cmova        t1d, [rampq + PORamp.d]       ; u
+    imul         t1d, [rampq + PORamp.scale]
+    imul         t1d, [rampq + PORamp.m]       ; below 2^32: the low half is exact
     shr          t1d, 16                ; x
     mov          t2d, t1d
     imul         t2d, t2d
@@ -388,19 +428,19 @@ BLEND_RAMP 16
 ; num_x, [rsp + mmsize] = |dy| num_y, [rsp + 2 mmsize] = quarter, m11 = |dy|,
 ; m12 = dy^2, m13 = dx0, m14 = step, m15 = x of the vector's samples
 %macro ROW_CONSTANTS 1 ; offset of m8's field
-    vbroadcastss m13, [rowq]
-    vbroadcastss m14, [rowq + 4]
-    vbroadcastss m12, [rowq + 8]
-    vbroadcastss m11, [rowq + 12]
-    vbroadcastss  m1, [rowq + 32]
+    vbroadcastss m13, [rowq + POCodeRow.dx0]
+    vbroadcastss m14, [rowq + POCodeRow.step]
+    vbroadcastss m12, [rowq + POCodeRow.dy2]
+    vbroadcastss m11, [rowq + POCodeRow.ady]
+    vbroadcastss  m1, [rowq + POCodeRow.quarter]
     movu [rsp + 2 * mmsize], m1
-    vbroadcastss  m2, [rowq + 16]
+    vbroadcastss  m2, [rowq + POCodeRow.num_x]
     movu      [rsp], m2
-    vbroadcastss  m2, [rowq + 20]
+    vbroadcastss  m2, [rowq + POCodeRow.num_y]
     mulps         m2, m11
     movu [rsp + mmsize], m2
     vbroadcastss  m8, [rowq + %1]
-    vpbroadcastd  m7, [rowq + 28]
+    vpbroadcastd  m7, [rowq + POCodeRow.base]
     movd        xm15, startd
     vpbroadcastd m15, xm15
     paddd        m15, [pd_0to15]
@@ -544,11 +584,11 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 7 * mmsize, codes, table, \
                                             row, start, end, x, t0, t1, t2, next
     %define offsets (6 * mmsize)
     ROW_CONSTANTS 36                    ; rho_scale
-    vpbroadcastd  m1, [rowq + 44]
+    vpbroadcastd  m1, [rowq + POCodeRow.rho_stride]
     movu [rsp + 3 * mmsize], m1         ; the map's row length
-    movsxd       t0q, dword [rowq + 44]
+    movsxd       t0q, dword [rowq + POCodeRow.rho_stride]
     lea        nextq, [tableq + 2 * t0q] ; the next direction's row
-    vbroadcastss  m1, [rowq + 40]
+    vbroadcastss  m1, [rowq + POCodeRow.rho_last]
     movu [rsp + 4 * mmsize], m1         ; the last column
 %endif
     mov           xq, startq
@@ -592,7 +632,7 @@ cglobal polaroverture_codes_spin_%2, 5, 10, 16, 7 * mmsize, codes, table, \
     ; where none of the four is never (most vectors: never is the map's
     ; tail), the lerps are plain; POCodeRow.finite says so for the whole
     ; segment (builds 4-7% faster, measured with the float map)
-    cmp    dword [rowq + 48], 0
+    cmp    dword [rowq + POCodeRow.finite], 0
     jne .plain
 %if cpuflag(avx512)
     vpternlogd    m6, m6, m6, 0xff
@@ -726,16 +766,16 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
     vextracti128 xm2, m0, 1
     pminuw       xm0, xm2
     phminposuw   xm0, xm0
-    movd         r6d, xm0
-    mov       [loq], r6w
+    movd          yd, xm0               ; y is free after the rows
+    mov       [loq], yw
     ; the largest is the complement of the smallest complement
     vextracti128 xm2, m1, 1
     pmaxuw       xm1, xm2
     pxor         xm1, xm5
     phminposuw   xm1, xm1
-    movd         r6d, xm1
-    not          r6d
-    mov       [hiq], r6w
+    movd          yd, xm1
+    not           yd
+    mov       [hiq], yw
     add          loq, 2
     add          hiq, 2
     add       codesq, 2 * 64
@@ -767,10 +807,10 @@ cglobal polaroverture_tile_range, 6, 8, 6, lo, hi, codes, stride, rows, \
 SPIN_LANES
 cglobal polaroverture_spin_reach, 3, 8, 16, 32, reach, theta, steps, n, last, \
                                                done, t0, t1
-    movu          m8, [stepsq]
-    vbroadcastsd  m9, [stepsq + 64]
-    mov           nd, [stepsq + 72]
-    mov        lastd, [stepsq + 76]
+    movu          m8, [stepsq + POSpinSteps.u0]
+    vbroadcastsd  m9, [stepsq + POSpinSteps.turn]
+    mov           nd, [stepsq + POSpinSteps.steps]
+    mov        lastd, [stepsq + POSpinSteps.size]
     movd         xm0, nd
     vcvtdq2pd    xm0, xm0
     movsd        xm1, [pdbl_1]
@@ -868,7 +908,7 @@ cglobal polaroverture_spin_reach, 3, 8, 16, 32, reach, theta, steps, n, last, \
     add       reachq, 4 * lanes
     movu     [reachq], H(7)
     vcvtps2pd     m7, H(7)
-    vbroadcastsd  m1, [stepsq + 80]
+    vbroadcastsd  m1, [stepsq + POSpinSteps.enough]
 %if cpuflag(avx512)
     vcmppd        k1, m7, m1, 13        ; >= enough
     kortestb      k1, k1
@@ -938,20 +978,20 @@ SPIN_REACH
 SPIN_LANES
 cglobal polaroverture_spin_invert, 4, 8, 16, 3 * mmsize, times, ends, reach, \
                                    steps, n, last, t0, t1
-    mov        lastd, [stepsq + 72]
+    mov        lastd, [stepsq + POSpinSteps.steps]
     movd         xm0, lastd
     vcvtdq2pd    xm0, xm0
     movsd        xm1, [pdbl_reveal_one]
     divsd        xm1, xm0
     vbroadcastsd  m1, xm1
     movu [rsp + mmsize], m1             ; per_step
-    vbroadcastsd  m1, [stepsq + 80]
+    vbroadcastsd  m1, [stepsq + POSpinSteps.enough]
     movu [rsp + 2 * mmsize], m1         ; the last column's r / R
-    vbroadcastsd m12, [stepsq + 88]
+    vbroadcastsd m12, [stepsq + POSpinSteps.rho_step]
     movsd        xm1, [pdbl_1]
-    divsd        xm1, [stepsq + 88]
+    divsd        xm1, [stepsq + POSpinSteps.rho_step]
     vbroadcastsd m11, xm1
-    mov          t0d, [stepsq + 96]
+    mov          t0d, [stepsq + POSpinSteps.rhos]
     lea          t1d, [t0q + 8]         ; a row of times, PO_SPIN_STRIDE
     inc          t0d
     movd         xm9, t0d

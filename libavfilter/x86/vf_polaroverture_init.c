@@ -19,6 +19,7 @@
  * Foundation, Inc., 51 Franklin Street, Fifth Floor, Boston, MA 02110-1301 USA
  */
 
+#include <assert.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -28,6 +29,39 @@
 #include "libavutil/x86/cpu.h"
 #include "libavfilter/polaroverture.h"
 #include "libavfilter/polaroverture_mask.h"
+
+/* the offsets of the struc definitions in vf_polaroverture.asm */
+#define ASM_OFFSET(type, field, offset) \
+    static_assert(offsetof(type, field) == offset, #type "." #field " as the asm reads it")
+ASM_OFFSET(PORamp, k,             0);
+ASM_OFFSET(PORamp, d,             4);
+ASM_OFFSET(PORamp, m,             8);
+ASM_OFFSET(PORamp, scale,        12);
+ASM_OFFSET(PORamp, shift,        16);
+ASM_OFFSET(PORamp, invert,       20);
+ASM_OFFSET(PORamp, start_above,  24);
+ASM_OFFSET(PORamp, start_below,  28);
+ASM_OFFSET(POCodeRow, dx0,        0);
+ASM_OFFSET(POCodeRow, step,       4);
+ASM_OFFSET(POCodeRow, dy2,        8);
+ASM_OFFSET(POCodeRow, ady,       12);
+ASM_OFFSET(POCodeRow, num_x,     16);
+ASM_OFFSET(POCodeRow, num_y,     20);
+ASM_OFFSET(POCodeRow, inv_radius, 24);
+ASM_OFFSET(POCodeRow, base,      28);
+ASM_OFFSET(POCodeRow, quarter,   32);
+ASM_OFFSET(POCodeRow, rho_scale, 36);
+ASM_OFFSET(POCodeRow, rho_last,  40);
+ASM_OFFSET(POCodeRow, rho_stride, 44);
+ASM_OFFSET(POCodeRow, finite,    48);
+ASM_OFFSET(POSpinSteps, u0,       0);
+ASM_OFFSET(POSpinSteps, turn,    64);
+ASM_OFFSET(POSpinSteps, steps,   72);
+ASM_OFFSET(POSpinSteps, size,    76);
+ASM_OFFSET(POSpinSteps, enough,  80);
+ASM_OFFSET(POSpinSteps, rho_step, 88);
+ASM_OFFSET(POSpinSteps, rhos,    96);
+ASM_OFFSET(POSpinSteps, lanes,  100);
 
 #define SELECT_CODES(bits, opt)                                             \
 void ff_polaroverture_select_codes_##bits##_##opt(uint8_t *dst,             \
