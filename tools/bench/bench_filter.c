@@ -87,15 +87,15 @@ static AVFrame *make_frame(int w, int h, enum AVPixelFormat fmt, unsigned seed)
     return f;
 }
 
-/* one frame on both inputs at pts through the filter, in ms */
-static double push_pull(AVFilterContext **src, AVFilterContext *sink,
+/* one frame at pts on each of nb_in inputs through the filter, in ms */
+static double push_pull(AVFilterContext **src, int nb_in, AVFilterContext *sink,
                         AVFrame **in, AVFrame *out, int64_t pts,
                         int64_t duration)
 {
     int64_t t0 = av_gettime_relative();
     int ret;
 
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < nb_in; k++) {
         in[k]->pts = pts;
         in[k]->duration = duration;
         if ((ret = av_buffersrc_add_frame_flags(src[k], in[k],
@@ -142,26 +142,13 @@ static AVFilterGraph *make_graph(const char *name, const char *opts, int nb_in,
     return graph;
 }
 
-/* one frame at pts on each of nb_in inputs through the graph, in ms */
+/* push_pull() for the switch benchmark: the first frame lasts to half-way
+ * (polaroverture does not count a jump in the main input's timestamps as
+ * time of the transition) */
 static double push_pull_n(AVFilterContext **src, int nb_in, AVFilterContext *sink,
                           AVFrame **in, AVFrame *out, int64_t pts)
 {
-    int64_t t0 = av_gettime_relative();
-    int ret;
-
-    for (int k = 0; k < nb_in; k++) {
-        in[k]->pts = pts;
-        /* the first frame lasts to half-way: polaroverture does not count
-         * a jump in the main input's timestamps as time of the transition */
-        in[k]->duration = pts ? 1 : 50000;
-        if ((ret = av_buffersrc_add_frame_flags(src[k], in[k],
-                                                AV_BUFFERSRC_FLAG_KEEP_REF)) < 0)
-            die("push", ret);
-    }
-    if ((ret = av_buffersink_get_frame(sink, out)) < 0)
-        die("pull", ret);
-    av_frame_unref(out);
-    return (av_gettime_relative() - t0) / 1000.0;
+    return push_pull(src, nb_in, sink, in, out, pts, pts ? 1 : 50000);
 }
 
 /* polarswitch against a bare pass-through and polaroverture */
@@ -334,9 +321,9 @@ int main(int argc, char **argv)
 
     /* the first frames start the transition at pts 0 and last until the
      * measured ones, at p = 0.5 (duration 100 s, one millisecond apart) */
-    push_pull(src, sink, in, out, 0, 50000);
+    push_pull(src, 2, sink, in, out, 0, 50000);
     for (int i = 0; i < iters; i++) {
-        times[i] = push_pull(src, sink, in, out, 50000 + 2 * i, 1);
+        times[i] = push_pull(src, 2, sink, in, out, 50000 + 2 * i, 1);
         if (argc != 10)
             continue;
         t0 = av_gettime_relative();
@@ -345,7 +332,7 @@ int main(int argc, char **argv)
                                                0)) < 0)
             die("command", ret);
         cmd_times[i] = (av_gettime_relative() - t0) / 1000.0;
-        delays[i] = cmd_times[i] + push_pull(src, sink, in, out,
+        delays[i] = cmd_times[i] + push_pull(src, 2, sink, in, out,
                                              50000 + 2 * i + 1, 1);
     }
     frame_ms = median(times, iters);
