@@ -60,7 +60,9 @@ ok "nginx runs the RTMP server on 127.0.0.1:$rtmp_port (pid $(cat nginx/nginx.pi
 ffbg() {   # LOG ARGS...: an ffmpeg in the background
     log=$1
     shift
-    timeout 90 "$FFMPEG" -nostdin -y -hide_banner "$@" >"$log" 2>&1 &
+    # --foreground: a TERM to timeout reaches ffmpeg once (without it, also
+    # through the process group: a second signal aborts ffmpeg's output)
+    timeout --foreground 90 "$FFMPEG" -nostdin -y -hide_banner "$@" >"$log" 2>&1 &
     pids="$pids $!"
 }
 
@@ -116,8 +118,16 @@ check "zmqsend: a cut to the input shown is refused with the reason ($refused)" 
 
 wait $mixer
 check_eq "the mixer ends when both cameras have (exit status)" $? 0
-# the recorder, once it has the end of the mix
-sleep 2
+# the recorder, once it has the end of the mix: its progress has stood
+# still for two seconds (it may lag behind the mix on a busy machine)
+rec_time() { tr '\r' '\n' < rec.log | grep -o 'time=[0-9:.]*' | tail -n 1; }
+before=
+for i in $(seq 1 30); do
+    sleep 1
+    now=$(rec_time)
+    [ "$now" = "$before" ] && [ "$now" = "$(sleep 1; rec_time)" ] && break
+    before=$now
+done
 kill -TERM $recorder 2>/dev/null
 wait $recorder
 
