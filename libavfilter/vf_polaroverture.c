@@ -83,6 +83,7 @@ typedef struct PolarOvertureContext {
     int64_t pass_from;          ///< second frames from this relative time pass
     int64_t second_first_pts;
     AVFrame *main_pending;      ///< main frame waiting for its output
+    int pending_passes;         ///< main_pending goes out as it is, before the transition
     AVFrame *main_last;         ///< last main frame, held if main ends early
     AVFrame *second_cur;        ///< second frame paired with the current time
     int main_eof, second_eof;
@@ -585,14 +586,60 @@ static int activate_main_ended(AVFilterContext *ctx)
     return ret;
 }
 
+/** Takes the main input's end once its frames are all taken: 1 if it has ended. */
+static int take_main_status(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    int64_t pts;
+    int status;
+
+    if (!ff_inlink_acknowledge_status(ctx->inputs[0], &status, &pts))
+        return 0;
+    s->main_eof = 1;
+    s->main_status = status;
+    s->main_eof_pts = to_out(ctx, 0, pts) + s->in[0].shift;
+    return 1;
+}
+
+/*
+ * A main frame before the transition goes out as it came, so that an
+ * in-place filter after this one can write to it without a copy, unless it
+ * may be the last: that one is also held, for a main input that ends before
+ * the transition. align=start looks one frame ahead to know; align=pts,
+ * live, cannot wait and holds every frame (an in-place filter after it
+ * copies each).
+ */
+static int pass_main(AVFilterContext *ctx, AVFrame *frame)
+{
+    PolarOvertureContext *s = ctx->priv;
+    AVFilterLink *mainlink = ctx->inputs[0];
+
+    if (s->align == ALIGN_START && !s->main_eof &&
+        !ff_inlink_queued_frames(mainlink) && !take_main_status(ctx)) {
+        ff_inlink_request_frame(mainlink);
+        return 0;
+    }
+    av_frame_free(&s->main_last);
+    if (s->align == ALIGN_PTS || s->main_eof) {
+        s->main_last = av_frame_clone(frame);
+        if (!s->main_last)
+            return AVERROR(ENOMEM);
+    }
+    s->main_pending = NULL;
+    s->pending_passes = 0;
+    s->last_out_pts = frame->pts;
+    ff_filter_set_ready(ctx, 100);
+    return ff_filter_frame(ctx->outputs[0], frame);
+}
+
 static int activate(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
     AVFilterLink *mainlink = ctx->inputs[0];
     AVFilterLink *outlink = ctx->outputs[0];
     AVFrame *frame;
-    int64_t t, pts;
-    int ret, status;
+    int64_t t;
+    int ret;
 
     FF_FILTER_FORWARD_STATUS_BACK_ALL(outlink, ctx);
 
@@ -605,16 +652,16 @@ static int activate(AVFilterContext *ctx)
             return ret;
         if (ret > 0 && (ret = take_frame(ctx, 0, s->main_pending)) < 0)
             return ret;
-        if (!s->main_pending &&
-            ff_inlink_acknowledge_status(mainlink, &status, &pts)) {
-            s->main_eof = 1;
-            s->main_status = status;
-            s->main_eof_pts = to_out(ctx, 0, pts) + s->in[0].shift;
-        }
+        if (!s->main_pending)
+            take_main_status(ctx);
     }
 
     if (s->main_pending) {
         frame = s->main_pending;
+        /* a frame found to pass stays so while it waits for the next one:
+         * a "start" meanwhile begins at the next frame, as without the wait */
+        if (s->pending_passes)
+            return pass_main(ctx, frame);
         if (s->phase == PHASE_BEFORE) {
             if (s->start_requested)
                 s->start_pts = frame->pts;
@@ -626,14 +673,8 @@ static int activate(AVFilterContext *ctx)
             (s->start_pts == AV_NOPTS_VALUE || frame->pts < s->start_pts)) {
             if ((ret = wait_second(ctx, frame->pts)) < 0)
                 return ret;
-            av_frame_free(&s->main_last);
-            s->main_last = av_frame_clone(frame);
-            if (!s->main_last)
-                return AVERROR(ENOMEM);
-            s->main_pending = NULL;
-            s->last_out_pts = frame->pts;
-            ff_filter_set_ready(ctx, 100);
-            return ff_filter_frame(outlink, frame);
+            s->pending_passes = 1;
+            return pass_main(ctx, frame);
         }
 
         s->phase = PHASE_TRANSITION;

@@ -136,8 +136,10 @@ static int push(Graph *g, int i, int64_t pts, int v)
 }
 
 /* the output frames there are now, the graph run for what is ready:
- * their pts into pts[], the count */
-static int drain(Graph *g, int64_t *pts, int max, int *value)
+ * their pts into pts[], the count; their first sample into value[] and
+ * whether they are writable (no other reference to their data) into
+ * writable[], if not NULL */
+static int drain_frames(Graph *g, int64_t *pts, int max, int *value, int *writable)
 {
     AVFrame *f = av_frame_alloc();
     int n = 0;
@@ -147,6 +149,8 @@ static int drain(Graph *g, int64_t *pts, int max, int *value)
             pts[n] = f->pts;
             if (value)
                 value[n] = f->data[0][0];
+            if (writable)
+                writable[n] = av_frame_is_writable(f);
         }
         n++;
         av_frame_unref(f);
@@ -155,9 +159,56 @@ static int drain(Graph *g, int64_t *pts, int max, int *value)
     return n;
 }
 
+static int drain(Graph *g, int64_t *pts, int max, int *value)
+{
+    return drain_frames(g, pts, max, value, NULL);
+}
+
 static void free_graph(Graph *g)
 {
     avfilter_graph_free(&g->graph);
+}
+
+/* polaroverture before its transition: align=start passes each main frame
+ * on writable (an in-place filter after it needs no copy) once the next
+ * one shows it is not the last; the last is held, for a main input that
+ * ends early. align=pts, live, passes each at once and holds it. */
+static void polaroverture_writable(void)
+{
+    Graph g;
+    int64_t pts[64];
+    int writable[64], n, ok = 1;
+
+    if (make_graph(&g, "polaroverture", "offset=10:duration=0.4", 2, -1) < 0) {
+        check(0, "polaroverture writable: graph");
+        return;
+    }
+    for (int i = 0; i < 5; i++) {
+        push(&g, 1, i, 200);
+        push(&g, 0, i, 10);
+        n = drain_frames(&g, pts, 64, NULL, writable);
+        ok &= i ? n == 1 && pts[0] == i - 1 && writable[0] : n == 0;
+    }
+    check(ok, "align=start: main frames 0..3 go out writable as the next one comes");
+    av_buffersrc_close(g.src[0], 5, 0);
+    n = drain_frames(&g, pts, 64, NULL, writable);
+    check(n >= 2 && pts[0] == 4 && !writable[0] && pts[1] == 5,
+          "align=start: the last main frame, held, goes out at the main input's end, then the transition from it");
+    free_graph(&g);
+
+    if (make_graph(&g, "polaroverture", "offset=10:duration=0.4:align=pts", 2, -1) < 0) {
+        check(0, "polaroverture writable: graph");
+        return;
+    }
+    ok = 1;
+    for (int i = 0; i < 5; i++) {
+        push(&g, 1, i, 200);
+        push(&g, 0, i, 10);
+        n = drain_frames(&g, pts, 64, NULL, writable);
+        ok &= n == 1 && pts[0] == i && !writable[0];
+    }
+    check(ok, "align=pts: each main frame goes out at once, held");
+    free_graph(&g);
 }
 
 /* polaroverture, align=pts: a main frame does not wait for a late second
@@ -303,6 +354,7 @@ int main(void)
 {
     av_log_set_level(AV_LOG_QUIET);
     polaroverture_late_second();
+    polaroverture_writable();
     polarswitch_live();
     /* the transition from 0.2 s to 0.36 s, then the second fails at its end */
     input_error("polaroverture", "offset=0.2:duration=0.16", 1);

@@ -7,6 +7,7 @@
  *   bench_filter WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS CMD ARG ARG2
  *   bench_filter memcpy BYTES ITERATIONS
  *   bench_filter switch WIDTH HEIGHT PIX_FMT THREADS ITERATIONS OPTIONS
+ *   bench_filter passthrough WIDTH HEIGHT PIX_FMT ITERATIONS NEXT
  *
  * Prints one line: "frame_ms init_ms", or "memcpy_ms". With a command, the
  * frames alternate between frames after no command and frames after the
@@ -24,6 +25,12 @@
  * it took beyond a frame outside a transition, and the longest time from
  * a frame pushed to its output frame outside a transition (the latency
  * the filter adds).
+ *
+ * passthrough: the filter NEXT (an in-place filter: lutyuv, drawbox) on
+ * frames that polaroverture passes on before its transition, against the
+ * same after xfade before its transition and alone: "alone_ms po_ms
+ * xfade_ms", the median frame of each. The frames come in writable (each
+ * output frame is the next input), as a decoder's do.
  */
 
 #include <stdio.h>
@@ -232,6 +239,91 @@ static int bench_switch(int w, int h, enum AVPixelFormat fmt, int threads,
     return 0;
 }
 
+/* the median frame of "[in0][in1]before,next" (or "[in0]next"), each frame
+ * pushed without a reference kept: writable, as a decoder's */
+static double passthrough_chain(const char *before, const char *next, int w,
+                                int h, enum AVPixelFormat fmt, int iters)
+{
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *src[2], *sink;
+    AVFilterInOut *outputs = NULL, *inputs = NULL;
+    AVFrame *in = make_frame(w, h, fmt, 1), *second = make_frame(w, h, fmt, 2);
+    AVFrame *out = av_frame_alloc(), *swap;
+    double *t = av_malloc_array(iters, sizeof(*t)), ms;
+    char args[256], desc[512];
+    int nb_in = before ? 2 : 1, ret;
+
+    if (!graph || !out || !t)
+        die("passthrough", AVERROR(ENOMEM));
+    graph->nb_threads = 1;
+    /* xfade takes constant-rate inputs only: a frame every millisecond */
+    snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=1/1000:"
+             "frame_rate=1000/1:pixel_aspect=1/1", w, h, fmt);
+    if ((ret = avfilter_graph_create_filter(&sink, avfilter_get_by_name("buffersink"),
+                                            "out", NULL, NULL, graph)) < 0)
+        die("buffersink", ret);
+    for (int i = 0; i < nb_in; i++) {
+        char name[8];
+        snprintf(name, sizeof(name), "in%d", i);
+        if ((ret = avfilter_graph_create_filter(&src[i], avfilter_get_by_name("buffer"),
+                                                name, args, NULL, graph)) < 0)
+            die("buffer", ret);
+    }
+    if (before)
+        snprintf(desc, sizeof(desc), "[in0][in1]%s,%s[out]", before, next);
+    else
+        snprintf(desc, sizeof(desc), "[in0]%s[out]", next);
+    for (int i = nb_in - 1; i >= -1; i--) {
+        AVFilterInOut *io = avfilter_inout_alloc();
+        if (!io)
+            die("inout", AVERROR(ENOMEM));
+        io->name = av_strdup(i < 0 ? "out" : i ? "in1" : "in0");
+        io->filter_ctx = i < 0 ? sink : src[i];
+        if (i < 0) {
+            io->next = inputs;
+            inputs = io;
+        } else {
+            io->next = outputs;
+            outputs = io;
+        }
+    }
+    if ((ret = avfilter_graph_parse_ptr(graph, desc, &inputs, &outputs, NULL)) < 0 ||
+        (ret = avfilter_graph_config(graph, NULL)) < 0)
+        die(desc, ret);
+    avfilter_inout_free(&inputs);
+    avfilter_inout_free(&outputs);
+
+    /* a frame ahead: polaroverture passes one on once the next has come */
+    for (int i = 0; i <= iters; i++) {
+        int64_t t0 = av_gettime_relative();
+        in->pts = second->pts = i;
+        in->duration = second->duration = 1;
+        if ((nb_in > 1 && (ret = av_buffersrc_add_frame_flags(src[1], second,
+                                                               AV_BUFFERSRC_FLAG_KEEP_REF)) < 0) ||
+            (ret = av_buffersrc_add_frame(src[0], in)) < 0)
+            die("passthrough frame", ret);
+        if (!i) {
+            av_frame_free(&in);
+            in = make_frame(w, h, fmt, 3);
+            continue;
+        }
+        if ((ret = av_buffersink_get_frame(sink, out)) < 0)
+            die("passthrough frame", ret);
+        t[i - 1] = (av_gettime_relative() - t0) / 1000.0;
+        /* the output, which only this loop holds, is the next input */
+        swap = in;
+        in = out;
+        out = swap;
+    }
+    ms = median(t, iters);
+    avfilter_graph_free(&graph);
+    av_frame_free(&in);
+    av_frame_free(&second);
+    av_frame_free(&out);
+    av_free(t);
+    return ms;
+}
+
 int main(int argc, char **argv)
 {
     AVFilterGraph *graph;
@@ -270,6 +362,20 @@ int main(int argc, char **argv)
             die("arguments", AVERROR(EINVAL));
         return bench_switch(atoi(argv[2]), atoi(argv[3]), fmt, atoi(argv[5]),
                             atoi(argv[6]), argv[7]);
+    }
+    if (argc == 7 && !strcmp(argv[1], "passthrough")) {
+        int pw = atoi(argv[2]), ph = atoi(argv[3]), n = atoi(argv[5]);
+        fmt = av_get_pix_fmt(argv[4]);
+        if (fmt == AV_PIX_FMT_NONE || pw <= 0 || ph <= 0 || n <= 0)
+            die("arguments", AVERROR(EINVAL));
+        /* the transitions start long after the measured frames; the second
+         * inputs' frames wait for them (and are warned about) */
+        av_log_set_level(AV_LOG_ERROR);
+        printf("%.4f %.4f %.4f\n",
+               passthrough_chain(NULL, argv[6], pw, ph, fmt, n),
+               passthrough_chain("polaroverture=offset=1000:duration=1", argv[6], pw, ph, fmt, n),
+               passthrough_chain("xfade=offset=1000:duration=1", argv[6], pw, ph, fmt, n));
+        return 0;
     }
     if (argc != 7 && argc != 10) {
         fprintf(stderr, "usage: see the comment at the top of bench_filter.c\n");
