@@ -296,8 +296,16 @@ int ff_polaroverture_spin_alloc(POSpinMap *sm, double rho_max)
     return sm->reveal ? 0 : AVERROR(ENOMEM);
 }
 
-static void spin_invert_c(uint16_t *times, int *ends, const float *reach,
-                          const POSpinSteps *s)
+/*
+ * The inverse of the lanes reaches: the reveal time of column j of
+ * direction k, the first p at which reach[lanes n + k] >= j rho_step,
+ * interpolated along that step, round(p PO_REVEAL_ONE), in
+ * times[k PO_SPIN_STRIDE + j] for j < ends[k]; no step reaches the columns
+ * from ends[k] to rhos. (Its branches follow the data; SIMD versions in
+ * lockstep were slower, checkasm --bench: 0.45x with AVX2.)
+ */
+static void spin_invert(uint16_t *times, int *ends, const float *reach,
+                        const POSpinSteps *s)
 {
     /* a step of p in units of PO_REVEAL_ONE */
     const double per_step = (double)PO_REVEAL_ONE / s->steps;
@@ -360,7 +368,7 @@ void ff_polaroverture_spin_rows(POSpinMap *sm, const POCurve *curve,
             steps.u0[k] = (diamond_theta(4.0 * (i + k) / PO_SPIN_THETAS) +
                            M_PI) * per_radian;
         dsp->spin_reach(reach, curve->theta, &steps);
-        dsp->spin_invert(rows, ends, reach, &steps);
+        spin_invert(rows, ends, reach, &steps);
         for (int k = 0; k < lanes; k++) {
             uint16_t *row = rows + k * PO_SPIN_STRIDE;
 
@@ -582,7 +590,6 @@ av_cold void ff_polaroverture_mask_dsp_init(POMaskDSPContext *dsp)
     dsp->codes_spin_spread = codes_spin_spread_c;
     dsp->tile_range        = tile_range_c;
     dsp->spin_reach        = spin_reach_c;
-    dsp->spin_invert       = spin_invert_c;
     dsp->spin_lanes        = 0;
 
 #if ARCH_X86 && HAVE_X86ASM

@@ -108,11 +108,7 @@ typedef struct POCurve {
 #define PO_SPIN_RHOS    512
 #endif
 
-/**
- * a row of the spin map: every r / R, the last one again, and the columns
- * that POMaskDSPContext.spin_invert()'s stores of four run past it (up to
- * four after the last, in the directions done before the others)
- */
+/** a row of the spin map: every r / R, the last one again, and padding */
 #define PO_SPIN_STRIDE  (PO_SPIN_RHOS + 8)
 
 /**
@@ -365,17 +361,7 @@ typedef struct POMaskDSPContext {
     void (*spin_reach)(float *reach, const float *theta,
                        const POSpinSteps *s);
     /**
-     * The inverse of the lanes reaches: the reveal time of column j of
-     * direction k, the first p at which reach[lanes n + k] >= j rho_step,
-     * interpolated along that step, round(p PO_REVEAL_ONE), in
-     * times[k PO_SPIN_STRIDE + j] for j < ends[k]; no step reaches the
-     * columns from ends[k] to rhos. The times from ends[k] to rhos + 4 are
-     * scratch.
-     */
-    void (*spin_invert)(uint16_t *times, int *ends, const float *reach,
-                        const POSpinSteps *s);
-    /**
-     * the directions spin_reach() and spin_invert() take at once (the
+     * the directions spin_reach() takes at once (the
      * vector's doubles); 0: any number up to PO_SPIN_LANES (C)
      */
     int spin_lanes;

@@ -141,15 +141,10 @@ void ff_polaroverture_tile_range_avx2(uint16_t *lo, uint16_t *hi,
                                       const uint16_t *codes, ptrdiff_t stride,
                                       ptrdiff_t rows, ptrdiff_t tiles);
 
-#define SPIN_MAP(opt)                                                       \
-void ff_polaroverture_spin_reach_##opt(float *reach, const float *theta,    \
-                                       const POSpinSteps *s);               \
-void ff_polaroverture_spin_invert_##opt(uint16_t *times, int *ends,         \
-                                        const float *reach,                 \
+void ff_polaroverture_spin_reach_avx2(float *reach, const float *theta,
+                                      const POSpinSteps *s);
+void ff_polaroverture_spin_reach_avx512(float *reach, const float *theta,
                                         const POSpinSteps *s);
-
-SPIN_MAP(avx2)
-SPIN_MAP(avx512)
 
 av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
 {
@@ -163,7 +158,6 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx2;
         dsp->tile_range        = ff_polaroverture_tile_range_avx2;
         dsp->spin_reach        = ff_polaroverture_spin_reach_avx2;
-        dsp->spin_invert       = ff_polaroverture_spin_invert_avx2;
         dsp->spin_lanes        = 4;
     }
     if (EXTERNAL_AVX512(cpu_flags)) {
@@ -172,7 +166,6 @@ av_cold void ff_polaroverture_mask_dsp_init_x86(POMaskDSPContext *dsp)
         dsp->codes_spin_linear = ff_polaroverture_codes_spin_linear_avx512;
         dsp->codes_spin_spread = ff_polaroverture_codes_spin_spread_avx512;
         dsp->spin_reach        = ff_polaroverture_spin_reach_avx512;
-        dsp->spin_invert       = ff_polaroverture_spin_invert_avx512;
         dsp->spin_lanes        = 8;
     }
 #endif

@@ -346,76 +346,11 @@ static void check_spin_reach(int lanes)
     bench_new(reach_new, theta, &steps);
 }
 
-/*
- * The reveal times of random reaches: running maxima of steps of every
- * size, none to many columns at once, up to the step at which all lanes
- * reach the last column (the steps after it are not read) or to the end
- */
-static void check_spin_invert(int lanes)
-{
-    enum { REACH = PO_SPIN_LANES * (PO_SPIN_STEPS + 1) };
-    LOCAL_ALIGNED_32(float, reach, [REACH]);
-    uint16_t times_ref[PO_SPIN_LANES * PO_SPIN_STRIDE];
-    uint16_t times_new[PO_SPIN_LANES * PO_SPIN_STRIDE];
-    int ends_ref[PO_SPIN_LANES], ends_new[PO_SPIN_LANES];
-    POMaskDSPContext dsp;
-    POSpinSteps steps = { .steps = PO_SPIN_STEPS, .rhos = PO_SPIN_RHOS,
-                          .lanes = lanes };
-
-    ff_polaroverture_mask_dsp_init(&dsp);
-    if (!spin_lanes_tested(&dsp, lanes) ||
-        !check_func(dsp.spin_invert, "polaroverture_spin_invert_x%d", lanes))
-        return;
-    declare_func(void, uint16_t *times, int *ends, const float *reach,
-                 const POSpinSteps *s);
-    for (int i = 0; i < 32; i++) {
-        steps.rho_step = (1 + rnd() % 1000) / (256.0 * PO_SPIN_RHOS);
-        steps.enough   = PO_SPIN_RHOS * steps.rho_step;
-        memset(reach, 0x5A, REACH * sizeof(*reach));
-        for (int k = 0; k < lanes; k++)
-            reach[k] = 0;
-        for (int n = 1; n <= PO_SPIN_STEPS; n++) {
-            int done = 0;
-            for (int k = 0; k < lanes; k++) {
-                /* mostly a column or two a step, at times none or many */
-                unsigned kind = rnd() % 16;
-                double rise = kind < 4 ? 0 :
-                              kind < 15 ? (rnd() % 4096) / 1024.0 :
-                                          (rnd() % 65536) / 256.0;
-                reach[lanes * n + k] = reach[lanes * (n - 1) + k] +
-                                       rise * steps.rho_step *
-                                       (i & 1 ? 1 : 0.5);
-                done += reach[lanes * n + k] >= steps.enough;
-            }
-            if (done == lanes)
-                break;
-        }
-        memset(times_ref, 0x5A, sizeof(times_ref));
-        memset(times_new, 0x5A, sizeof(times_new));
-        call_ref(times_ref, ends_ref, reach, &steps);
-        call_new(times_new, ends_new, reach, &steps);
-        for (int k = 0; k < lanes; k++) {
-            const uint16_t *row = times_new + k * PO_SPIN_STRIDE;
-
-            if (ends_ref[k] != ends_new[k] ||
-                memcmp(times_ref + k * PO_SPIN_STRIDE, row,
-                       ends_ref[k] * sizeof(*row)))
-                fail();
-            /* the times are the map's rows: nothing after the scratch */
-            for (int j = PO_SPIN_RHOS + 5; j < PO_SPIN_STRIDE; j++)
-                if (row[j] != 0x5A5A)
-                    fail();
-        }
-    }
-    bench_new(times_new, ends_new, reach, &steps);
-}
-
 void checkasm_check_vf_polaroverture(void)
 {
     check_thresholds();
     for (int lanes = 4; lanes <= PO_SPIN_LANES; lanes *= 2) {
         check_spin_reach(lanes);
-        check_spin_invert(lanes);
     }
     report("polaroverture_codes");
 
