@@ -24,8 +24,8 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          libavfilter/x86/*.h libavfilter/x86/*.asm \
                          libavfilter/x86/Makefile) \
               tests/fate/polaroverture.mak tests/checkasm/vf_polaroverture.c \
-              $(wildcard tests/ref/fate/filter-polaroverture-* tests/filtergraphs/polaroverture-* \
-                         tests/ref/fate/filter-polarswitch-* tests/filtergraphs/polarswitch-*) \
+              $(wildcard tests/ref/fate/filter-polar* tests/filtergraphs/polar* \
+                         tests/ref/fate/filter-maskedmerge-* tests/filtergraphs/maskedmerge-*) \
               doc/polaroverture.texi doc/polarmask.texi doc/polarswitch.texi
 
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
@@ -153,7 +153,7 @@ check-versions:
 	    $(MAKE) --no-print-directory ffmpeg BUILDDIR=build/$$v FFMPEG_VERSION=$$v \
 	        FFMPEG_PATCHES=$$set FFMPEG_TARBALL=$$tarball FFMPEG_SOURCE= PROFILE=minimal || exit 1; \
 	done
-	@tests/run-tests "$(addprefix build/,$(CHECK_VERSIONS))" unit fate integration
+	@tests/run-tests "$(addprefix build/,$(CHECK_VERSIONS))" unit fate core
 
 # --- demo, install, upstream patch ---
 
@@ -189,8 +189,8 @@ distclean: clean
 help:
 	@echo "make                 build $(FFMPEG) and $(FFPROBE) with polaroverture (make ffmpeg: the same)"
 	@echo "make check           unit, FATE and integration tests (make check-unit, check-fate,"
-	@echo "                     check-integration: one group)"
-	@echo "make check-versions  build and test FFmpeg $(CHECK_VERSIONS) too"
+	@echo "                     check-integration: one group; T=GLOB: the tests of that name)"
+	@echo "make check-versions  FFmpeg $(CHECK_VERSIONS) too: unit, FATE, checkasm, core integration tests"
 	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
 	@echo "make check-valgrind  a subset under valgrind"
 	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"

@@ -94,5 +94,18 @@ fate-filter-polarswitch-rates: CMD = framecrc -/filter_complex $(TARGET_PATH)/te
 fate-filter-polarswitch-switch: tests/data/filtergraphs/polarswitch-switch
 fate-filter-polarswitch-switch: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarswitch-switch
 
+# polarmask: the threshold map of a rose with area timing off the centre,
+# and of a half-angle cardioid with a short reach on an odd size
+FATE_POLARMASK_TESTS = area half
+
+FATE_POLAROVERTURE-$(call FILTERFRAMECRC, POLARMASK, FILE_PROTOCOL) += \
+    $(FATE_POLARMASK_TESTS:%=fate-filter-polarmask-%)
+
+fate-filter-polarmask-area: tests/data/filtergraphs/polarmask-area
+fate-filter-polarmask-area: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarmask-area
+
+fate-filter-polarmask-half: tests/data/filtergraphs/polarmask-half
+fate-filter-polarmask-half: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarmask-half
+
 FATE_FFMPEG += $(FATE_POLAROVERTURE-yes)
 fate-polaroverture: $(FATE_POLAROVERTURE-yes)
