@@ -107,5 +107,15 @@ fate-filter-polarmask-area: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests
 fate-filter-polarmask-half: tests/data/filtergraphs/polarmask-half
 fate-filter-polarmask-half: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/polarmask-half
 
+# maskedmerge's 16-bit path on bright samples under a dark mask, where its
+# products once overflowed int (UBSan stops there)
+FATE_MASKEDMERGE_TESTS = 16bit
+
+FATE_POLAROVERTURE-$(call FILTERFRAMECRC, MASKEDMERGE COLOR FORMAT GEQ, FILE_PROTOCOL) += \
+    $(FATE_MASKEDMERGE_TESTS:%=fate-filter-maskedmerge-%)
+
+fate-filter-maskedmerge-16bit: tests/data/filtergraphs/maskedmerge-16bit
+fate-filter-maskedmerge-16bit: CMD = framecrc -/filter_complex $(TARGET_PATH)/tests/data/filtergraphs/maskedmerge-16bit
+
 FATE_FFMPEG += $(FATE_POLAROVERTURE-yes)
 fate-polaroverture: $(FATE_POLAROVERTURE-yes)

@@ -33,14 +33,13 @@ ff -filter_complex "color=c=black:s=160x90:r=25:d=1,format=gray[a];color=c=white
 agree=$(rawstat order cos.raw wipe.gray 14400 10)
 check_eq "polaroverture switches each pixel when the map says (pixels off, frames 0..9)" "$agree" 0
 
-# the map drives maskedmerge (the polarmask doc's example, in gray14: the
-# 16-bit maskedmerge overflows an int, which UBSan stops): the same wipe as
-# polaroverture's, but for rounding ties at the cut
+# the map drives maskedmerge (the polarmask doc's example, in 16 bits): the
+# same wipe as polaroverture's, but for rounding ties at the cut
 S="s=320x240:r=25:d=4"
 frame_bytes=$((320 * 240 * 2))
-ff -filter_complex "testsrc2=$S,format=gray14[a];smptehdbars=$S,format=gray14[b];[a][b]polaroverture=curve=rose3:timing=area:offset=1:duration=2" \
+ff -filter_complex "testsrc2=$S,format=gray16[a];smptehdbars=$S,format=gray16[b];[a][b]polaroverture=curve=rose3:timing=area:offset=1:duration=2" \
    -frames:v 100 -f rawvideo -pix_fmt gray16le wipe-filter.raw
-ff -filter_complex "testsrc2=$S,format=gray14[a];smptehdbars=$S,format=gray14[b];polarmask=$S:curve=rose3:timing=area,geq=lum='if(lte(lum(X,Y),65535*(T-1)/2),65535,0)',format=gray14[m];[a][b][m]maskedmerge" \
+ff -filter_complex "testsrc2=$S,format=gray16[a];smptehdbars=$S,format=gray16[b];polarmask=$S:curve=rose3:timing=area,geq=lum='if(lte(lum(X,Y),65535*(T-1)/2),65535,0)',format=gray16[m];[a][b][m]maskedmerge" \
    -f rawvideo -pix_fmt gray16le wipe-mask.raw
 rawstat diff16 wipe-filter.raw wipe-mask.raw $frame_bytes > wipe-diff.txt
 check_eq "maskedmerge by the map has polaroverture's 100 frames" "$(wc -l < wipe-diff.txt | tr -d ' ')" 100
@@ -50,8 +49,8 @@ worst=$(sort -n wipe-diff.txt | tail -n 1)
 check "maskedmerge by the map: during the wipe at most 1/1000 of the samples differ (got $worst of 76800)" \
     test "$worst" -le 76
 # and the frames compared are a mix: at 2 s, half-way, far from A and from B
-ff -filter_complex "testsrc2=$S,format=gray14" -f rawvideo -pix_fmt gray16le only-a.raw
-ff -filter_complex "smptehdbars=$S,format=gray14" -f rawvideo -pix_fmt gray16le only-b.raw
+ff -filter_complex "testsrc2=$S,format=gray16" -f rawvideo -pix_fmt gray16le only-a.raw
+ff -filter_complex "smptehdbars=$S,format=gray16" -f rawvideo -pix_fmt gray16le only-b.raw
 from_a=$(rawstat diff16 wipe-mask.raw only-a.raw $frame_bytes | sed -n 51p)
 from_b=$(rawstat diff16 wipe-mask.raw only-b.raw $frame_bytes | sed -n 51p)
 check "maskedmerge by the map: half-way, a mix of A and B (samples not A: $from_a, not B: $from_b)" \
