@@ -81,7 +81,7 @@ FFMPEG_FLAGS += --cc=$(FFMPEG_CC)
 endif
 
 .PHONY: all ffmpeg check check-unit check-fate check-integration check-versions \
-        demo doc install upstream-patch check-upstream clean distclean help
+        demo doc install upstream-patch upstream-bench check-upstream clean distclean help
 
 all: ffmpeg
 
@@ -176,7 +176,15 @@ install: ffmpeg doc
 upstream-patch: $(STAMP)/patched $(addprefix $(TREE)/,$(TREE_FILES))
 	@tools/upstream-patch $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(FFMPEG_PATCHES)"
 
-# the patch applied to a pristine tree and tested there, patcheck over it
+# the checkasm --bench numbers that the x86 patch's message quotes, measured
+# on this machine (a file of the repository: the series is the same on
+# every machine that makes it)
+upstream-bench: ffmpeg
+	$(MAKE) -C $(TREE) tests/checkasm/checkasm
+	@tools/upstream-bench $(TREE) tools/upstream-checkasm-bench.txt
+
+# the series applied to a pristine tree patch by patch, each built and
+# tested there, patcheck over it
 check-upstream: upstream-patch
 	@tools/check-upstream $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(CCACHE)"
 
@@ -204,8 +212,10 @@ help:
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
 	@echo "make install         install ffmpeg, ffprobe, zmqsend, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
 	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
-	@echo "make upstream-patch  one git am-able patch against FFmpeg $(FFMPEG_VERSION)"
-	@echo "make check-upstream  that patch applied to a pristine FFmpeg $(FFMPEG_VERSION), built and tested, patcheck"
+	@echo "make upstream-patch  the git am-able series against FFmpeg $(FFMPEG_VERSION) ($(BUILDDIR)/upstream)"
+	@echo "make check-upstream  the series applied to a pristine FFmpeg $(FFMPEG_VERSION) patch by patch, each"
+	@echo "                     built and tested; patcheck"
+	@echo "make upstream-bench  measure the checkasm --bench numbers of the x86 patch's message"
 	@echo "make clean           remove $(BUILDDIR) and demo/ (make distclean: config.mak too)"
 
 # --- the system's FFmpeg: a drop-in libavfilter with polaroverture ---
