@@ -1,8 +1,8 @@
 /*
  * Unit tests of the polaroverture pixel kernels: the C references of
  * vf_polaroverture_init.h against a naive per-sample mix computed in double
- * precision, and every SIMD version against the C references, bit for bit,
- * as FFmpeg's checkasm does.
+ * precision, at every depth from 8 to 16 bits. The SIMD versions against
+ * the C references are checkasm's (tests/checkasm/vf_polaroverture.c).
  */
 
 #include <check.h>
@@ -217,84 +217,6 @@ START_TEST(test_select_codes)
 }
 END_TEST
 
-/* CPU flag sets the SIMD comparison runs under; the machine's own flags
- * decide which of them reach SIMD code */
-static const int cpu_sets[] = { AV_CPU_FLAG_SSE2, AV_CPU_FLAG_SSE2 | AV_CPU_FLAG_SSSE3 |
-                                AV_CPU_FLAG_SSE4 | AV_CPU_FLAG_AVX | AV_CPU_FLAG_AVX2, -1 };
-
-/* every kernel of the DSP context against the C reference, bit for bit */
-START_TEST(test_simd_matches_c)
-{
-    const int depth = 8 + _i % 9;
-    const int flags = cpu_sets[_i / 9];
-    PolarOvertureDSPContext c, simd;
-    uint16_t codes[MAX_WIDTH + 64], a[MAX_WIDTH + 64], b[MAX_WIDTH + 64];
-    uint16_t dc[MAX_WIDTH + 64], ds[MAX_WIDTH + 64];
-
-    av_force_cpu_flags(0);
-    ff_polaroverture_dsp_init(&c, depth);
-    av_force_cpu_flags(flags & av_get_cpu_flags());
-    ff_polaroverture_dsp_init(&simd, depth);
-    av_force_cpu_flags(-1);
-
-    for (int iter = 0; iter < 300; iter++) {
-        int width = 1 + rnd() % MAX_WIDTH;
-        int off = rnd() % 33;            /* any alignment */
-        unsigned cut = 1 + rnd() % 65535;
-        unsigned w = 1 + rnd() % (PO_WEIGHT_ONE - 1);
-        PORamp r = make_ramp(rnd() % 70000, 1 + rnd() % 65535, rnd() & 1);
-        int bytes = depth > 8 ? 2 : 1;
-        uint8_t *pa = (uint8_t *)a + off * bytes, *pb = (uint8_t *)b + off * bytes;
-
-        for (int x = 0; x < MAX_WIDTH + 64; x++)
-            codes[x] = rnd() & 0xffff;
-        fill(a, MAX_WIDTH + 64, depth);
-        fill(b, MAX_WIDTH + 64, depth);
-        if (depth == 8)     /* full-range bytes for 8 bit */
-            for (int x = 0; x < MAX_WIDTH + 64; x++) {
-                a[x] = rnd();
-                b[x] = rnd();
-            }
-
-#define COMPARE(call_c, call_simd, what) do {                                   \
-            memset(dc, 0x5a, sizeof(dc));                                       \
-            memset(ds, 0x5a, sizeof(ds));                                       \
-            call_c;                                                             \
-            call_simd;                                                          \
-            ck_assert_msg(!memcmp(dc, ds, sizeof(dc)),                          \
-                          "%s differs from C: depth %d width %d offset %d flags %#x", \
-                          what, depth, width, off, flags);                      \
-        } while (0)
-        COMPARE(c.blend_ramp((uint8_t *)dc + off * bytes, pa, pb, codes + off, &r, width),
-                simd.blend_ramp((uint8_t *)ds + off * bytes, pa, pb, codes + off, &r, width),
-                "blend_ramp");
-        COMPARE(c.blend_uniform((uint8_t *)dc + off * bytes, pa, pb, w, width),
-                simd.blend_uniform((uint8_t *)ds + off * bytes, pa, pb, w, width),
-                "blend_uniform");
-        COMPARE(c.select_codes((uint8_t *)dc + off * bytes, pa, pb, codes + off, cut, width),
-                simd.select_codes((uint8_t *)ds + off * bytes, pa, pb, codes + off, cut, width),
-                "select_codes");
-    }
-}
-END_TEST
-
-START_TEST(test_simd_in_use)
-{
-    /* on a machine with AVX2 the SIMD kernels are really the ones chosen */
-    PolarOvertureDSPContext dsp;
-
-    if (!(av_get_cpu_flags() & AV_CPU_FLAG_AVX2))
-        return;
-    ff_polaroverture_dsp_init(&dsp, 8);
-    ck_assert_ptr_ne((void *)dsp.blend_ramp, (void *)blend_ramp_8_c);
-    ck_assert_ptr_ne((void *)dsp.select_codes, (void *)select_codes_8_c);
-    av_force_cpu_flags(0);
-    ff_polaroverture_dsp_init(&dsp, 8);
-    av_force_cpu_flags(-1);
-    ck_assert_ptr_eq((void *)dsp.blend_ramp, (void *)blend_ramp_8_c);
-}
-END_TEST
-
 int main(void)
 {
     Suite *s = suite_create("polaroverture_kernels");
@@ -308,8 +230,6 @@ int main(void)
     tcase_add_loop_test(tc, test_blend_uniform, 0, 9);
     tcase_add_test(tc, test_extremes_16bit);
     tcase_add_loop_test(tc, test_select_codes, 0, 9);
-    tcase_add_loop_test(tc, test_simd_matches_c, 0, 9 * 3);
-    tcase_add_test(tc, test_simd_in_use);
     suite_add_tcase(s, tc);
 
     sr = srunner_create(s);
