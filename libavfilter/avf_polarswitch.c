@@ -1046,9 +1046,13 @@ static int step_audio(AVFilterContext *ctx)
         }
         for (int j = 0; j < k; j++) {
             float g = gain_at(in, s->a_next + lead + j);
-            for (int c = 0; c < s->channels; c++)
-                s->mix[1][(size_t)c * AUDIO_CHUNK + lead + j] +=
-                    g * s->mix[0][(size_t)c * AUDIO_CHUNK + j];
+            for (int c = 0; c < s->channels; c++) {
+                /* two statements, each rounded to float: the same sums
+                 * with x87's excess precision and where a * b + c would be
+                 * contracted into an FMA */
+                float part = g * s->mix[0][(size_t)c * AUDIO_CHUNK + j];
+                s->mix[1][(size_t)c * AUDIO_CHUNK + lead + j] += part;
+            }
         }
     }
     for (int c = 0; c < s->channels; c++) {

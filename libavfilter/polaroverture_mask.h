@@ -36,6 +36,7 @@
 #ifndef AVFILTER_POLAROVERTURE_MASK_H
 #define AVFILTER_POLAROVERTURE_MASK_H
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -199,6 +200,16 @@ typedef struct POCodeRow {
     int finite;
 } POCodeRow;
 
+/*
+ * The threshold helpers below give the same codes on every architecture and
+ * compiler: each operation is a statement of its own whose result is stored
+ * as a float. On x87 (FLT_EVAL_METHOD 2) the assignment rounds the extended
+ * result, and rounding twice is exact for float operations (64 >= 2 * 24 + 2
+ * bits); a * b + c written as two statements cannot be contracted into an
+ * FMA (aarch64, clang's -ffp-contract=on). The SIMD kernels do the same
+ * operations in the same order.
+ */
+
 /**
  * v0 and v1 mixed by frac, or the nearest of the two where one is infinite
  * or undefined (interpolating across a pole or a gap would invent values).
@@ -206,8 +217,12 @@ typedef struct POCodeRow {
 static av_always_inline float ff_polaroverture_lerp(float v0, float v1,
                                                     float frac)
 {
-    if (isfinite(v0) && isfinite(v1))
-        return v0 + (v1 - v0) * frac;
+    if (isfinite(v0) && isfinite(v1)) {
+        float diff = v1 - v0;
+        float part = diff * frac;
+        float mixed = v0 + part;
+        return mixed;
+    }
     return frac < 0.5f ? v0 : v1;
 }
 
@@ -219,18 +234,32 @@ static av_always_inline float ff_polaroverture_lerp(float v0, float v1,
 static av_always_inline float ff_polaroverture_row_polar(const POCodeRow *row,
                                                          ptrdiff_t x, float *u)
 {
-    float dx = (float)x * row->step + row->dx0;
+    float offset = (float)x * row->step;
+    float dx = offset + row->dx0;
     float ax = fabsf(dx);
     float s = ax + row->ady;
     /* the ratio first: it is at most 1, where scaling first overflowed to
      * +inf for a center beyond 2^114 */
-    float q = (ax * row->num_x + row->ady * row->num_y) / s * row->quarter;
+    float wx = ax * row->num_x;
+    float wy = row->ady * row->num_y;
+    float sum = wx + wy;
+    float ratio = sum / s;
+    float q = ratio * row->quarter;
+    float dx2 = dx * dx;
+    float r2 = dx2 + row->dy2;
+    float r = sqrtf(r2);
+#if FLT_EVAL_METHOD != 0
+    /* i386's libm returns sqrtf() unrounded on the x87 stack, and the
+     * compiler takes it as a float: a store rounds it */
+    volatile float stored = r;
+    r = stored;
+#endif
 
     /* NaN at the center itself (0 / 0), where any direction will do, and
      * for a center beyond float range (inf / inf): direction 0, as the
      * kernels' maxps gives */
     *u = q > 0 ? q : 0;
-    return sqrtf(dx * dx + row->dy2);
+    return r;
 }
 
 /**
@@ -245,9 +274,11 @@ ff_polaroverture_row_threshold(const float *rdir, const POCodeRow *row,
     float u, r = ff_polaroverture_row_polar(row, x, &u);
     int iu = (int)u;
     const float *v = rdir + row->base + iu;
+    float frac = u - (float)iu;
+    float scaled = r * row->inv_radius;
+    float t = scaled * ff_polaroverture_lerp(v[0], v[1], frac);
 
-    return r * row->inv_radius * ff_polaroverture_lerp(v[0], v[1],
-                                                       u - (float)iu);
+    return t;
 }
 
 /** A time of the spin map in units of 1 / PO_REVEAL_ONE, +inf for never. */
@@ -265,21 +296,23 @@ ff_polaroverture_row_reveal(const uint16_t *reveal, const POCodeRow *row,
                             ptrdiff_t x)
 {
     float u, r = ff_polaroverture_row_polar(row, x, &u);
-    float w = r * row->rho_scale, frac;
+    float w = r * row->rho_scale, frac, ufrac, near, far, units, t;
     int iu = (int)u, iw;
     const uint16_t *v;
 
     w = w < row->rho_last ? w : row->rho_last;
     iw = (int)w;
     frac = w - (float)iw;
+    ufrac = u - (float)iu;
     v = reveal + (ptrdiff_t)(row->base + iu) * row->rho_stride + iw;
-    return ff_polaroverture_lerp(
-               ff_polaroverture_lerp(ff_polaroverture_reveal_units(v[0]),
-                                     ff_polaroverture_reveal_units(v[1]), frac),
-               ff_polaroverture_lerp(
-                   ff_polaroverture_reveal_units(v[row->rho_stride]),
-                   ff_polaroverture_reveal_units(v[row->rho_stride + 1]), frac),
-               u - (float)iu) * (1.0f / PO_REVEAL_ONE);
+    near = ff_polaroverture_lerp(ff_polaroverture_reveal_units(v[0]),
+                                 ff_polaroverture_reveal_units(v[1]), frac);
+    far = ff_polaroverture_lerp(
+              ff_polaroverture_reveal_units(v[row->rho_stride]),
+              ff_polaroverture_reveal_units(v[row->rho_stride + 1]), frac);
+    units = ff_polaroverture_lerp(near, far, ufrac);
+    t = units * (1.0f / PO_REVEAL_ONE);
+    return t;
 }
 
 /** ceil(v) of 0 <= v < 2^31, without the libm call */
@@ -292,16 +325,20 @@ static av_always_inline unsigned ff_polaroverture_ceil(float v)
 /** Code of T: ceil(T PO_CODE_ONE), PO_CODE_NEVER above T = PO_T_MAX. */
 static av_always_inline unsigned ff_polaroverture_code_linear(float t)
 {
-    return t <= (float)PO_T_MAX ? ff_polaroverture_ceil(t * PO_CODE_ONE)
+    float steps = t * PO_CODE_ONE;
+
+    return t <= (float)PO_T_MAX ? ff_polaroverture_ceil(steps)
                                 : PO_CODE_NEVER;
 }
 
 /** Code of T spread over [0, inf): ceil(T / (1 + T) (PO_CODE_NEVER - 1)). */
 static av_always_inline unsigned ff_polaroverture_code_spread(float t)
 {
-    return t < INFINITY ? ff_polaroverture_ceil(t / (1 + t) *
-                                                (PO_CODE_NEVER - 1))
-                        : PO_CODE_NEVER;
+    float plus_one = 1 + t;
+    float spread = t / plus_one;
+    float steps = spread * (PO_CODE_NEVER - 1);
+
+    return t < INFINITY ? ff_polaroverture_ceil(steps) : PO_CODE_NEVER;
 }
 
 /** the most directions of a turning curve done at once (a group) */
