@@ -49,6 +49,14 @@ FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
     --enable-libwebp --enable-libfreetype --enable-libfontconfig --enable-libharfbuzz \
     --enable-libfribidi --enable-libsrt --enable-librist
 
+# only what the FATE tests and checkasm need (make check-upstream, check-arch)
+FATE_FLAGS := --disable-everything --disable-doc --disable-network --disable-autodetect \
+    --disable-ffplay --disable-ffprobe \
+    --enable-filter=polaroverture,polarmask,polarswitch,maskedmerge,geq,testsrc2,smptehdbars,color,format,scale \
+    --enable-filter=sendcmd,split,negate,lut,hflip,trim,aevalsrc,aresample,aformat \
+    --enable-encoder=rawvideo,pcm_s16le --enable-muxer=framecrc \
+    --enable-protocol=file,pipe
+
 # the libraries alone, for the fuzzer: nothing else is linked into it
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
     --disable-autodetect --disable-avcodec --disable-avformat --disable-avdevice \
@@ -65,6 +73,8 @@ ifeq ($(PROFILE),full)
 FFMPEG_FLAGS := $(FULL_FLAGS)
 else ifeq ($(PROFILE),fuzz)
 FFMPEG_FLAGS := $(FUZZ_FLAGS)
+else ifeq ($(PROFILE),fate)
+FFMPEG_FLAGS := $(FATE_FLAGS)
 else
 FFMPEG_FLAGS := $(MINIMAL_FLAGS)
 endif
@@ -186,7 +196,7 @@ upstream-bench: ffmpeg
 # the series applied to a pristine tree patch by patch, each built and
 # tested there, patcheck over it
 check-upstream: upstream-patch
-	@tools/check-upstream $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(CCACHE)"
+	@FATE_FLAGS="$(FATE_FLAGS)" tools/check-upstream $(BUILDDIR) $(FFMPEG_VERSION) "$(FFMPEG_TARBALL)" "$(FFMPEG_SOURCE)" "$(CCACHE)"
 
 clean:
 	rm -rf $(BUILDDIR) demo
@@ -199,6 +209,7 @@ help:
 	@echo "make check           unit, FATE and integration tests (make check-unit, check-fate,"
 	@echo "                     check-integration: one group; T=GLOB: the tests of that name)"
 	@echo "make check-versions  FFmpeg $(CHECK_VERSIONS) too: unit, FATE, checkasm, core integration tests"
+	@echo "make check-arch      FATE, checkasm and the unit tests on x86-32, aarch64 (qemu-user) and clang"
 	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
 	@echo "make check-valgrind  a subset under valgrind"
 	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"
@@ -241,6 +252,29 @@ bench: ffmpeg
 
 bench-doc: ffmpeg
 	@tools/bench/run-bench $(BUILDDIR) doc/benchmarks.md
+
+# --- other architectures and compilers: FATE, checkasm and the unit tests ---
+
+# x86-32 (x87 arithmetic) and aarch64 (the C kernels) run under qemu-user,
+# which also runs x86-32 where the kernel cannot (tools/install-deps
+# installs the compilers, qemu and their libcheck)
+.PHONY: check-arch
+ARCHES ?= x86-32 aarch64 clang
+ARCH_CC_x86-32     := gcc
+ARCH_FLAGS_x86-32  := --arch=x86_32 --target-os=linux --enable-cross-compile \
+    --extra-cflags=-m32 --extra-ldflags=-m32 --target-exec=qemu-i386
+ARCH_CC_aarch64    := aarch64-linux-gnu-gcc
+# run with Debian's multiarch libc6:arm64: with -L /usr/aarch64-linux-gnu,
+# the loader of the cross libc would load libc6:arm64's libc, and hang
+ARCH_FLAGS_aarch64 := --arch=aarch64 --target-os=linux --enable-cross-compile \
+    --cross-prefix=aarch64-linux-gnu- --target-exec=qemu-aarch64
+ARCH_CC_clang      := clang
+ARCH_FLAGS_clang   :=
+check-arch:
+	@$(foreach a,$(ARCHES),$(MAKE) --no-print-directory ffmpeg BUILDDIR=build/arch-$(a) \
+	    PROFILE=fate FFMPEG_TARGETS=ffmpeg FFMPEG_CC=$(ARCH_CC_$(a)) \
+	    EXTRA_FFMPEG_FLAGS='$(ARCH_FLAGS_$(a))' || exit 1;)
+	@tests/run-tests "$(ARCHES:%=build/arch-%)" unit fate
 
 # --- sanitizers: the whole suite on an ASan + UBSan build of its own ---
 

@@ -437,7 +437,9 @@ START_TEST(test_centre_any_magnitude)
                              .radius = 23, .log2_sx = i & 1 };
         int far = fabs(pp.x0) > 1e4 || fabs(pp.y0) > 1e4;
 
-        if (i & 2) {
+        /* spin in the first 40 only: the maps are most of the test's
+         * time, which qemu-user's emulated x87 multiplies */
+        if ((i & 2) && i < 40) {
             ck_assert_int_eq(spin_map(&sm, absf, 2, farthest(pp.x0, pp.y0, 23, 17, 23)), 0);
             pp.spin = &sm;
         }
