@@ -88,6 +88,7 @@ typedef struct PSInput {
     AVAudioFifo *fifo;
     int64_t a_pos;              ///< output sample of the fifo's first one
     int a_ended;
+    int a_status;               ///< the status its audio ended with
     /* the gain's ramp: from g0 at sample at to g1 over len */
     double g0, g1;
     int64_t g_at, g_len;
@@ -135,6 +136,7 @@ typedef struct PolarSwitchContext {
     int64_t last_out;           ///< the last output frame's pts
     int64_t out_end;            ///< and its end
     int out_ended;
+    int out_status;             ///< the video output's final status
     enum AVSampleFormat sample_fmt; ///< FLTP or S16
     uint8_t *raw;               ///< an input's chunk as it is
     uint8_t *zeros;             ///< a chunk of silence
@@ -655,6 +657,7 @@ static int finish(AVFilterContext *ctx)
         if (s->in[i].status != AVERROR_EOF)
             status = s->in[i].status;
     s->out_ended = 1;
+    s->out_status = status;
     ff_outlink_set_status(ctx->outputs[0], status,
                           s->last_out == AV_NOPTS_VALUE ? 0 : s->out_end);
     return 0;
@@ -902,8 +905,10 @@ static int take_audio(AVFilterContext *ctx, int i)
     }
     if (ret < 0)
         return ret;
-    if (!in->a_ended && ff_inlink_acknowledge_status(link, &status, &pts))
+    if (!in->a_ended && ff_inlink_acknowledge_status(link, &status, &pts)) {
         in->a_ended = 1;
+        in->a_status = status;
+    }
     return 0;
 }
 
@@ -1072,6 +1077,21 @@ static int step_audio(AVFilterContext *ctx)
     return ret < 0 ? ret : 1;
 }
 
+/**
+ * The audio output's final status: the video's error, or else an audio
+ * input's (which did not stop the show: that input was silence since), or
+ * else EOF.
+ */
+static int audio_status(const PolarSwitchContext *s)
+{
+    if (s->out_status < 0 && s->out_status != AVERROR_EOF)
+        return s->out_status;
+    for (int i = 0; i < s->nb_inputs; i++)
+        if (s->in[i].a_status < 0 && s->in[i].a_status != AVERROR_EOF)
+            return s->in[i].a_status;
+    return AVERROR_EOF;
+}
+
 /* ---- the filter ---- */
 
 static int step_all(AVFilterContext *ctx)
@@ -1113,7 +1133,7 @@ static int step_all(AVFilterContext *ctx)
         if (s->out_ended && (s->a_next == AV_NOPTS_VALUE ||
                              s->a_next >= av_rescale_q(s->out_end, s->tb,
                                           (AVRational){ 1, s->sample_rate }))) {
-            ff_outlink_set_status(aout, AVERROR_EOF, s->a_next ==
+            ff_outlink_set_status(aout, audio_status(s), s->a_next ==
                                   AV_NOPTS_VALUE ? 0 : s->a_next);
             s->a_done = 1;
         }

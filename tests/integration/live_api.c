@@ -58,6 +58,23 @@ static const PO_FILTER failing = {
     FILTER_OUTPUTS(failing_pads),
 };
 
+static const AVFilterPad failing_audio_pads[] = {
+    { .name = "default", .type = AVMEDIA_TYPE_AUDIO },
+};
+
+static const PO_FILTER failing_audio = {
+    PO_PUBLIC(name) = "failing_audio",
+    .activate       = failing_activate,
+    FILTER_INPUTS(failing_audio_pads),
+    FILTER_OUTPUTS(failing_audio_pads),
+};
+
+#if LIBAVFILTER_VERSION_MAJOR >= 11
+#define PUBLIC_FILTER(f) (&(f).p)
+#else
+#define PUBLIC_FILTER(f) (&(f))
+#endif
+
 typedef struct Graph {
     AVFilterGraph *graph;
     AVFilterContext *src[4], *sink, *filter;
@@ -92,12 +109,8 @@ static int make_graph(Graph *g, const char *filter, const char *args,
     for (int i = 0; i < nb_src; i++) {
         AVFilterContext *src = g->src[i];
         if (i == fail) {
-#if LIBAVFILTER_VERSION_MAJOR >= 11
-            const AVFilter *f = &failing.p;
-#else
-            const AVFilter *f = &failing;
-#endif
-            if (avfilter_graph_create_filter(&src, f, "failing", NULL, NULL, g->graph) < 0 ||
+            if (avfilter_graph_create_filter(&src, PUBLIC_FILTER(failing), "failing",
+                                             NULL, NULL, g->graph) < 0 ||
                 avfilter_link(g->src[i], 0, src, 0) < 0)
                 return -1;
         }
@@ -350,6 +363,98 @@ static void input_error(const char *filter, const char *args, int fail)
     free_graph(&g);
 }
 
+/* The first frame or status of a sink, the frames before it counted. */
+static int drain_to_status(AVFilterContext *sink, int *n)
+{
+    AVFrame *frame = av_frame_alloc();
+    int ret;
+
+    if (!frame)
+        return AVERROR(ENOMEM);
+    while ((ret = av_buffersink_get_frame(sink, frame)) >= 0) {
+        ++*n;
+        av_frame_unref(frame);
+    }
+    av_frame_free(&frame);
+    return ret;
+}
+
+/* polarswitch with audio: video input 0 (fail_audio 0) or audio input 1
+ * (fail_audio 1) fails at its end; the audio output ends with the error
+ * too, as the video output does for a video input */
+static void polarswitch_audio_error(int fail_audio)
+{
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *src[4] = { NULL }, *sink[2] = { NULL }, *f = NULL, *failed = NULL;
+    const int fail = fail_audio ? 3 : 0;    /* pads v0 a0 v1 a1 */
+    char what[160], name[16];
+    int ok = !!graph, nv = 0, na = 0, vret, aret;
+
+    for (int i = 0; ok && i < 4; i++) {
+        snprintf(name, sizeof(name), "%s%d", i & 1 ? "a" : "v", i / 2);
+        ok = avfilter_graph_create_filter(&src[i], avfilter_get_by_name(i & 1 ? "abuffer" : "buffer"),
+                                          name, i & 1 ? "sample_fmt=fltp:sample_rate=8000:"
+                                          "channel_layout=mono:time_base=1/8000" :
+                                          "video_size=32x32:pix_fmt=gray:time_base=1/25:"
+                                          "pixel_aspect=1/1:frame_rate=25", NULL, graph) >= 0;
+    }
+    ok = ok && avfilter_graph_create_filter(&f, avfilter_get_by_name("polarswitch"), "f",
+                                            "audio=1:duration=0.2", NULL, graph) >= 0 &&
+         avfilter_graph_create_filter(&sink[0], avfilter_get_by_name("buffersink"), "v",
+                                      NULL, NULL, graph) >= 0 &&
+         avfilter_graph_create_filter(&sink[1], avfilter_get_by_name("abuffersink"), "a",
+                                      NULL, NULL, graph) >= 0 &&
+         avfilter_graph_create_filter(&failed, fail_audio ? PUBLIC_FILTER(failing_audio) :
+                                      PUBLIC_FILTER(failing), "failing", NULL, NULL, graph) >= 0;
+    for (int i = 0; ok && i < 4; i++)
+        ok = i == fail ? avfilter_link(src[i], 0, failed, 0) >= 0 &&
+                         avfilter_link(failed, 0, f, i) >= 0
+                       : avfilter_link(src[i], 0, f, i) >= 0;
+    ok = ok && avfilter_link(f, 0, sink[0], 0) >= 0 && avfilter_link(f, 1, sink[1], 0) >= 0 &&
+         avfilter_graph_config(graph, NULL) >= 0;
+    /* 10 frames of each input, then the end */
+    for (int k = 0; ok && k < 10; k++) {
+        for (int i = 0; ok && i < 4; i++) {
+            AVFrame *frame = av_frame_alloc();
+            if (!(ok = !!frame))
+                break;
+            if (i & 1) {
+                frame->format = AV_SAMPLE_FMT_FLTP;
+                frame->sample_rate = 8000;
+                frame->nb_samples = 320;
+                frame->pts = k * 320;
+                ok = av_channel_layout_copy(&frame->ch_layout,
+                                            &(AVChannelLayout)AV_CHANNEL_LAYOUT_MONO) >= 0;
+            } else {
+                frame->format = AV_PIX_FMT_GRAY8;
+                frame->width = frame->height = 32;
+                frame->pts = k;
+            }
+            ok = ok && av_frame_get_buffer(frame, 0) >= 0;
+            if (ok) {
+                memset(frame->data[0], 0, i & 1 ? 320 * sizeof(float) : frame->linesize[0] * 32);
+                ok = av_buffersrc_add_frame_flags(src[i], frame, AV_BUFFERSRC_FLAG_PUSH) >= 0;
+            }
+            av_frame_free(&frame);
+        }
+    }
+    /* the audio first: an error after the output's end reports nothing */
+    for (int i = 3; ok && i >= 0; i--)
+        ok = av_buffersrc_close(src[i], i & 1 ? 3200 : 10, AV_BUFFERSRC_FLAG_PUSH) >= 0;
+    check(ok, "polarswitch audio=1: the graph with a failing input is made and fed");
+    if (ok) {
+        vret = drain_to_status(sink[0], &nv);
+        aret = drain_to_status(sink[1], &na);
+        snprintf(what, sizeof(what), "polarswitch audio=1: %s input %d fails with EIO: "
+                 "the video ends with %s after %d frames, the audio with %s after %d",
+                 fail_audio ? "audio" : "video", fail / 2, fail_audio ? "EOF" : "EIO", nv,
+                 av_err2str(aret), na);
+        check(vret == (fail_audio ? AVERROR_EOF : AVERROR(EIO)) && nv == 10 &&
+              aret == AVERROR(EIO) && na > 0, what);
+    }
+    avfilter_graph_free(&graph);
+}
+
 int main(void)
 {
     av_log_set_level(AV_LOG_QUIET);
@@ -363,5 +468,7 @@ int main(void)
     /* the main input ends before the transition, the second fails */
     input_error("polaroverture", "offset=1:duration=0.2", 1);
     input_error("polarswitch", "duration=0.2", 0);
+    polarswitch_audio_error(0);
+    polarswitch_audio_error(1);
     return failures ? 1 : 0;
 }
