@@ -58,10 +58,11 @@ FATE_FLAGS := --disable-everything --disable-doc --disable-network --disable-aut
     --enable-protocol=file,pipe
 
 # the libraries alone, for the fuzzer: nothing else is linked into it
+# (LIBS_FILTERS first: := expands it here)
+LIBS_FILTERS ?= polaroverture,polarswitch
 FUZZ_FLAGS := --disable-everything --disable-programs --disable-doc --disable-network \
     --disable-autodetect --disable-avcodec --disable-avformat --disable-avdevice \
     --disable-swresample --disable-swscale --enable-filter=$(LIBS_FILTERS)
-LIBS_FILTERS ?= polaroverture,polarswitch
 
 FFMPEG_CC      ?= gcc
 FFMPEG_TARGETS ?= ffmpeg ffprobe

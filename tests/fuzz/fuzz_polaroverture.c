@@ -10,6 +10,7 @@
 
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "libavfilter/avfilter.h"
@@ -210,6 +211,16 @@ static int fuzz_polarswitch(Input *in)
 end:
     av_frame_free(&frame);
     avfilter_graph_free(&graph);
+    return 0;
+}
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    /* a library without the filters would fuzz nothing and find nothing */
+    if (!avfilter_get_by_name("polaroverture") || !avfilter_get_by_name("polarswitch")) {
+        fprintf(stderr, "fuzz_polaroverture: the library has no polaroverture or no polarswitch\n");
+        abort();
+    }
     return 0;
 }
 
