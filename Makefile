@@ -211,7 +211,7 @@ help:
 	@echo "                     check-integration: one group; T=GLOB: the tests of that name)"
 	@echo "make check-versions  FFmpeg $(CHECK_VERSIONS) too: unit, FATE, checkasm, core integration tests"
 	@echo "make check-arch      FATE, checkasm and the unit tests on x86-32, aarch64 (qemu-user) and clang"
-	@echo "make check-asan      the whole suite on an ASan + UBSan build ($(ASAN_BUILDDIR))"
+	@echo "make check-asan      the whole suite, ASan and UBSan in this project's code ($(ASAN_BUILDDIR))"
 	@echo "make check-valgrind  a subset under valgrind"
 	@echo "make fuzz            the libFuzzer harness ($(FUZZ_BUILDDIR)); make fuzz-run runs it $(FUZZ_TIME) s"
 	@echo "make check-alone     polarmask and polarswitch linked and run without polaroverture"
@@ -277,15 +277,15 @@ check-arch:
 	    EXTRA_FFMPEG_FLAGS='$(ARCH_FLAGS_$(a))' || exit 1;)
 	@tests/run-tests "$(ARCHES:%=build/arch-%)" unit fate
 
-# --- sanitizers: the whole suite on an ASan + UBSan build of its own ---
+# --- sanitizers: the whole suite with ASan and UBSan in this project's code ---
 
+# a copy of the default build, this project's code compiled again with them
+# (tools/sanitized-tree)
 .PHONY: check-asan
 ASAN_BUILDDIR := build/asan
-ASAN_FLAGS := --toolchain=gcc-asan --extra-cflags=-fsanitize=undefined \
-    --extra-cflags=-fno-sanitize-recover=all --extra-ldflags=-fsanitize=undefined
-check-asan:
-	@$(MAKE) --no-print-directory ffmpeg BUILDDIR=$(ASAN_BUILDDIR) PROFILE=minimal \
-	    EXTRA_FFMPEG_FLAGS="$(EXTRA_FFMPEG_FLAGS) $(ASAN_FLAGS)"
+SANITIZE := -fsanitize=address -fsanitize=undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+check-asan: ffmpeg
+	@tools/sanitized-tree $(TREE) $(ASAN_BUILDDIR) "$(SANITIZE)" "$(FFMPEG_TARGETS)" $(filter %.c,$(TREE_FILES))
 	@tests/run-tests $(ASAN_BUILDDIR) unit fate integration
 
 .PHONY: check-valgrind
