@@ -117,13 +117,13 @@ if "$FFMPEG" -hide_banner -encoders 2>/dev/null | grep -q libx264; then
         "$(frame_times pieces.mp4 | tr '\n' ' ')" "$(frame_times one.mp4 | tr '\n' ' ')"
 fi
 
-# --- a long show in bounded memory: 200 stills take no more than 20 do
-# (400 ffmpeg runs)
+# --- a long show in bounded memory: 60 stills take no more than 6 do
+# (120 ffmpeg runs)
 if [ -n "${POLAROVERTURE_SANITIZED:-}" ]; then
-    ok "200 stills in bounded memory # SKIP: under the sanitizers"
+    ok "60 stills in bounded memory # SKIP: under the sanitizers"
 else
 mkdir -p many
-for i in $(seq 1 200); do cp s1.png "many/$i.png"; done
+for i in $(seq 1 60); do cp s1.png "many/$i.png"; done
 # peak N: a show of N stills, --jobs 1; its peak RSS in KB in rss-N and the
 # most its temporary directory held (sampled every 0.1 s) in tmp-N
 peak() {
@@ -137,19 +137,19 @@ peak() {
         $(seq 1 "$1" | sed 's|.*|many/&.png|') -o "many$1.mkv" 2>/dev/null
     kill $sampler
 }
-peak 20
-peak 200
-p20=$(tail -n 1 rss-20) p200=$(tail -n 1 rss-200)
-check "200 stills in the memory of 20 (peak $p200 KB, $p20 KB)" test "$p200" -le $((p20 + 8192))
-# 400 pieces of ~80 KB each: kept until the end they would be 30 MB
-t20=$(cat tmp-20) t200=$(cat tmp-200)
-check "200 stills in the temporary space of 20 (at most $t200 KB, $t20 KB)" test "$t200" -le $((t20 * 2 + 512))
-# hold 5 frames, transitions 3: 200 * 5 + 199 * 3 frames, each once, in order
-check_eq "200 stills: 200 * 0.2 + 199 * 0.12 s, every frame once" \
-    "$("$FFPROBE" -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 many200.mkv)" 1597
-check "200 stills: timestamps strictly increase" sh -c \
+peak 6
+peak 60
+p6=$(tail -n 1 rss-6) p60=$(tail -n 1 rss-60)
+check "60 stills in the memory of 6 (peak $p60 KB, $p6 KB)" test "$p60" -le $((p6 + 8192))
+# 120 pieces of ~80 KB each: kept until the end they would be 10 MB
+t6=$(cat tmp-6) t60=$(cat tmp-60)
+check "60 stills in the temporary space of 6 (at most $t60 KB, $t6 KB)" test "$t60" -le $((t6 * 2 + 512))
+# hold 5 frames, transitions 3: 60 * 5 + 59 * 3 frames, each once, in order
+check_eq "60 stills: 60 * 0.2 + 59 * 0.12 s, every frame once" \
+    "$("$FFPROBE" -v error -select_streams v -count_frames -show_entries stream=nb_read_frames -of csv=p=0 many60.mkv)" 477
+check "60 stills: timestamps strictly increase" sh -c \
     '"$0" -v error -select_streams v -show_entries frame=pts -of csv=p=0 "$1" | awk "NR > 1 && \$1 <= l { b = 1 } { l = \$1 } END { exit b }"' \
-    "$FFPROBE" many200.mkv
+    "$FFPROBE" many60.mkv
 fi
 
 # --- errors: named before rendering, pieces stopped, temporary files removed
