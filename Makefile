@@ -28,7 +28,10 @@ TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          tests/ref/fate/filter-maskedmerge-* tests/filtergraphs/maskedmerge-*) \
               doc/polaroverture.texi doc/polarmask.texi doc/polarswitch.texi
 
-MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network \
+# The test-only profiles leave out debug information: a fifth of the
+# compile time of a -O3 object here (the sanitized objects of check-asan
+# and the default build keep it).
+MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network --disable-debug \
     --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
     --enable-filter=polaroverture,polarmask,polarswitch,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
@@ -50,7 +53,7 @@ FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
     --enable-libfribidi --enable-libsrt --enable-librist
 
 # only what the FATE tests and checkasm need (make check-upstream, check-arch)
-FATE_FLAGS := --disable-everything --disable-doc --disable-network --disable-autodetect \
+FATE_FLAGS := --disable-everything --disable-doc --disable-network --disable-debug --disable-autodetect \
     --disable-ffplay --disable-ffprobe \
     --enable-filter=polaroverture,polarmask,polarswitch,maskedmerge,geq,testsrc2,smptehdbars,color,format,scale \
     --enable-filter=sendcmd,split,negate,lut,hflip,trim,aevalsrc,aresample,aformat \
