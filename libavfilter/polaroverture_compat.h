@@ -75,10 +75,10 @@ static inline int ff_slice_pos(int total, int jobnr, int nb_jobs)
 
 /* query_formats() is the filter's own, with the later signature */
 #define FILTER_QUERY_FUNC2(func)                                        \
-    .formats.query_func = po_query_formats_ctx,                         \
+    .formats.query_func = func ## _ctx,                                 \
     .formats_state      = FF_FILTER_FORMATS_QUERY_FUNC
 #define PO_QUERY_FORMATS_CTX(func)                                      \
-static int po_query_formats_ctx(AVFilterContext *ctx)                   \
+static int func ## _ctx(AVFilterContext *ctx)                           \
 {                                                                       \
     return func(ctx, NULL, NULL);                                       \
 }

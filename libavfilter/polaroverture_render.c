@@ -67,6 +67,13 @@ static int is_supported_format(const AVPixFmtDescriptor *desc)
     return 1;
 }
 
+int ff_polaroverture_render_supported(enum AVPixelFormat format)
+{
+    const AVPixFmtDescriptor *desc = av_pix_fmt_desc_get(format);
+
+    return desc && is_supported_format(desc);
+}
+
 int ff_polaroverture_render_formats(AVFilterFormats **formats)
 {
     const AVPixFmtDescriptor *desc = NULL;
@@ -219,6 +226,7 @@ static void rank_codes(AVFilterContext *ctx, PORender *r)
                           FFMIN(r->area_jobs, r->masks[i].tiles_y));
     }
     r->codes_ranked = 1;
+    r->codes_version++;
 }
 
 /** The cut in the codes as they are for a cut in the ranks. */
@@ -389,6 +397,7 @@ static int build_masks(AVFilterContext *ctx, PORender *r, AVExpr *curve,
         mask_jobs = FFMIN(mask_jobs, r->area_jobs);
     ff_filter_execute(ctx, mask_slice, &job, NULL, mask_jobs);
     r->codes_ranked = 0;
+    r->codes_version++;
     r->curve_tab_valid = 1;
     r->nb_builds++;
     if (r->has_direction && r->transition == PO_TRANSITION_POLAR &&
@@ -464,8 +473,10 @@ int ff_polaroverture_render_config(AVFilterContext *ctx, PORender *r, int w,
     r->h = h;
     r->nb_planes = av_pix_fmt_count_planes(format);
     r->bytes_per_sample = desc->comp[0].depth > 8 ? 2 : 1;
+    /* subsampled chroma planes, or one plane of interleaved chroma (nv12),
+     * have their own mask */
     r->nb_masks =
-        1 + ((desc->log2_chroma_w || desc->log2_chroma_h) && r->nb_planes > 2);
+        1 + ((desc->log2_chroma_w || desc->log2_chroma_h) && r->nb_planes > 1);
     for (int p = 0; p < r->nb_planes; p++)
         r->plane_mask[p] = r->nb_masks > 1 && (p == 1 || p == 2);
     ff_polaroverture_dsp_init(&r->dsp, desc->comp[0].depth);
@@ -587,6 +598,7 @@ static void set_edge(PORender *r, int64_t t, int64_t end, AVRational step)
 
     r->hard = 1;
     r->hard_swap = 0;
+    r->fade = 0;
     if (t <= 0 || t >= end) {
         /* the paper's first and last frames: all A, all B */
         r->hard_cut = t <= 0 ? 0 : PO_NB_CODES;
@@ -596,6 +608,8 @@ static void set_edge(PORender *r, int64_t t, int64_t end, AVRational step)
             for (int k = 0; k < r->masks[i].tiles_x * r->masks[i].tiles_y; k++)
                 r->tile_weight[i][k] = w;
         r->hard = 0;
+        r->fade = 1;
+        r->fade_weight = w;
         return;
     } else if (r->softness <= 0) {
         /* B where T <= q, i.e. code < floor(q * PO_CODE_ONE) + 1; inverted,
@@ -722,6 +736,19 @@ static void check_props(AVFilterContext *ctx, PORender *r, const AVFrame *a,
                r->a_name);
 }
 
+int ff_polaroverture_render_edge(AVFilterContext *ctx, PORender *r,
+                                 const AVFrame *a, const AVFrame *b,
+                                 int64_t t, int64_t end, AVRational step)
+{
+    int ret;
+
+    check_props(ctx, r, a, b);
+    if ((ret = apply_commands(ctx, r)) < 0)
+        return ret;
+    set_edge(r, t, end, step);
+    return 0;
+}
+
 int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
                                   const AVFrame *a, const AVFrame *b,
                                   int64_t t, int64_t end, AVRational step,
@@ -731,8 +758,7 @@ int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
     BlendJob job = { r, NULL, a, b };
     int ret;
 
-    check_props(ctx, r, a, b);
-    if ((ret = apply_commands(ctx, r)) < 0)
+    if ((ret = ff_polaroverture_render_edge(ctx, r, a, b, t, end, step)) < 0)
         return ret;
     job.out = ff_get_video_buffer(outlink, outlink->w, outlink->h);
     if (!job.out)
@@ -741,7 +767,6 @@ int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
         av_frame_free(&job.out);
         return ret;
     }
-    set_edge(r, t, end, step);
     find_tile_runs(r);
     ff_filter_execute(ctx, blend_slice, &job, NULL,
                       FFMIN(r->h, ff_filter_get_nb_threads(ctx)));

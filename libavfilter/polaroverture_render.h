@@ -91,6 +91,7 @@ typedef struct PORender {
      * a hard edge is the same cut on either (the rank is monotonic).
      */
     int codes_ranked;
+    unsigned codes_version;     ///< changes when the codes do (a copy of them is stale)
     /* commands since the last frame: new masks are needed (and the curve
      * must be sampled again) */
     int masks_stale, curve_changed;
@@ -103,6 +104,8 @@ typedef struct PORender {
     int hard;                   ///< a hard switch at hard_cut
     unsigned hard_cut;          ///< codes below it show B (A if hard_swap)
     int hard_swap;
+    int fade;                   ///< not hard: every sample at fade_weight
+    unsigned fade_weight;       ///< B's weight (neither: the soft edge, ramp)
     int props_checked;          ///< the inputs' properties were compared
     const char *a_name;         ///< of the input A is, in messages
 } PORender;
@@ -182,6 +185,9 @@ void ff_polaroverture_render_uninit(PORender *r);
 /** Add the pixel formats the kernels take to a list. */
 int ff_polaroverture_render_formats(AVFilterFormats **formats);
 
+/** Whether the kernels take a pixel format. */
+int ff_polaroverture_render_supported(enum AVPixelFormat format);
+
 /**
  * Set up the kernels and build the masks for frames of a size and format.
  * @return 0 or a negative AVERROR code, logged
@@ -199,6 +205,19 @@ int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
                                   const AVFrame *a, const AVFrame *b,
                                   int64_t t, int64_t end, AVRational step,
                                   AVFrame **out);
+
+/**
+ * The edge of the frame at time t of a transition (as
+ * ff_polaroverture_render_frame() makes it), for a filter that applies it
+ * to the masks' codes itself: a hard switch (hard, hard_cut, hard_swap), a
+ * fade (fade, fade_weight) or the soft edge (ramp), the kernels'
+ * arithmetic. The commands received since the last frame take effect
+ * first; codes_version tells when the codes changed.
+ * @return 0 or a negative AVERROR code
+ */
+int ff_polaroverture_render_edge(AVFilterContext *ctx, PORender *r,
+                                 const AVFrame *a, const AVFrame *b,
+                                 int64_t t, int64_t end, AVRational step);
 
 /**
  * A runtime command for the shaping options, taken for the next frame.
