@@ -22,18 +22,19 @@ NPROC   := $(shell nproc 2>/dev/null || echo 2)
 # Everything of ours that goes into FFmpeg's tree, at the same relative path.
 TREE_FILES := $(wildcard libavfilter/*.c libavfilter/*.h libavfilter/x86/*.c \
                          libavfilter/x86/*.h libavfilter/x86/*.asm \
-                         libavfilter/x86/Makefile) \
+                         libavfilter/x86/Makefile libavfilter/opencl/*.cl) \
               tests/fate/polaroverture.mak tests/checkasm/vf_polaroverture.c \
               $(wildcard tests/ref/fate/filter-polar* tests/filtergraphs/polar* \
                          tests/ref/fate/filter-maskedmerge-* tests/filtergraphs/maskedmerge-*) \
-              doc/polaroverture.texi doc/polarmask.texi doc/polarswitch.texi
+              doc/polaroverture.texi doc/polarmask.texi doc/polarswitch.texi \
+              doc/polaroverture_opencl.texi
 
 # The test-only profiles leave out debug information: a fifth of the
 # compile time of a -O3 object here (the sanitized objects of check-asan
 # and the default build keep it).
 MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network --disable-debug \
-    --disable-autodetect --enable-zlib --enable-libzmq --disable-ffplay \
-    --enable-filter=polaroverture,polarmask,polarswitch,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
+    --disable-autodetect --enable-zlib --enable-libzmq --enable-opencl --disable-ffplay \
+    --enable-filter=polaroverture,polaroverture_opencl,hwupload,hwdownload,polarmask,polarswitch,xfade,format,scale,fps,setpts,settb,trim,loop,tile,split,sendcmd,null,nullsink,palettegen,paletteuse,drawbox,testsrc,testsrc2,color,smptehdbars,mandelbrot,nullsrc,pad,crop,hstack,vstack,overlay,concat,setsar,fade,maskedmerge,geq,zmq,showinfo,hflip,vflip,transpose,negate,lut,select,aformat,apad,anull,aresample,atrim,asetpts,acrossfade,anullsrc,sine,aevalsrc,amix,asplit,copy \
     --enable-encoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,wrapped_avframe,aac,pgm \
     --enable-decoder=rawvideo,png,gif,apng,mpeg4,pcm_s16le,aac,h264,mjpeg,wrapped_avframe,pgm \
     --enable-muxer=mp4,mov,image2,framecrc,framemd5,rawvideo,null,gif,apng,wav \
@@ -47,7 +48,7 @@ MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network --disable-
 # same on every machine: only what is listed (and installed by
 # tools/install-deps) is linked.
 FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
-    --enable-zlib --enable-libzmq --enable-libx264 --enable-libx265 --enable-libvpx \
+    --enable-zlib --enable-libzmq --enable-opencl --enable-libx264 --enable-libx265 --enable-libvpx \
     --enable-libdav1d --enable-libmp3lame --enable-libopus --enable-libvorbis \
     --enable-libwebp --enable-libfreetype --enable-libfontconfig --enable-libharfbuzz \
     --enable-libfribidi --enable-libsrt --enable-librist
@@ -227,6 +228,7 @@ help:
 	@echo "make doc             the ffmpeg-filters man page and HTML page, with polaroverture"
 	@echo "make install         install ffmpeg, ffprobe, zmqsend, the man page and polaroverture-slideshow under PREFIX=$(PREFIX)"
 	@echo "make bench           the benchmark table (make bench-doc saves it to doc/benchmarks.md)"
+	@echo "make bench-opencl    polaroverture_opencl's table, on the first OpenCL device"
 	@echo "make upstream-patch  the git am-able series against FFmpeg $(FFMPEG_VERSION) ($(BUILDDIR)/upstream)"
 	@echo "make check-upstream  the series applied to a pristine FFmpeg $(FFMPEG_VERSION) patch by patch, each"
 	@echo "                     built and tested; patcheck"
@@ -256,6 +258,12 @@ bench: ffmpeg
 
 bench-doc: ffmpeg
 	@tools/bench/run-bench $(BUILDDIR) doc/benchmarks.md
+
+# polaroverture_opencl against the CPU filter and xfade_opencl, on the first
+# OpenCL device
+.PHONY: bench-opencl
+bench-opencl: ffmpeg
+	@tools/bench/run-bench --opencl $(BUILDDIR)
 
 # --- other architectures and compilers: FATE, checkasm and the unit tests ---
 

@@ -88,4 +88,18 @@ static int func ## _ctx(AVFilterContext *ctx)                           \
 #define PO_CFG_OUT(ctx, cfg_out, i) ((cfg_out)[i])
 #endif
 
+/* FFmpeg 7.1 (libavfilter 10) negotiates the links' color spaces and ranges */
+#define PO_COLOR_NEGOTIATION (LIBAVFILTER_VERSION_MAJOR >= 10)
+
+/*
+ * Before FFmpeg 6.0 (libavfilter 9), an OpenCL program's source was
+ * ff_opencl_source_<name>, and filters that take a device were not flagged.
+ */
+#if LIBAVFILTER_VERSION_MAJOR < 9
+#define ff_source_polaroverture_cl ff_opencl_source_polaroverture
+#endif
+#ifndef AVFILTER_FLAG_HWDEVICE
+#define AVFILTER_FLAG_HWDEVICE 0
+#endif
+
 #endif /* AVFILTER_POLAROVERTURE_COMPAT_H */

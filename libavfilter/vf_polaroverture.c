@@ -41,6 +41,8 @@
 #include "libavutil/opt.h"
 #include "libavutil/pixdesc.h"
 
+#include "config_components.h"
+
 #include "avfilter.h"
 #include "filters.h"
 #include "formats.h"
@@ -49,6 +51,10 @@
 #include "polaroverture_compat.h"
 #include "polaroverture_render.h"
 #include "polaroverture_timeline.h"
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+#include "opencl.h"
+#include "polaroverture_opencl.h"
+#endif
 
 enum Phase {
     PHASE_BEFORE,       ///< main passes through until the transition starts
@@ -65,7 +71,15 @@ enum Align { ALIGN_START, ALIGN_PTS };
 #define OFFSET_WAIT (-AV_TIME_BASE)
 
 typedef struct PolarOvertureContext {
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+    /* first: ff_opencl_filter_*() take the private context as theirs (its
+     * first member is the AVClass); polaroverture leaves them unused */
+    OpenCLFilterContext ocf;
+    POOpenCL gpu;
+    int opencl;                 ///< polaroverture_opencl: OpenCL frames
+#else
     const AVClass *class;
+#endif
 
     PORender render;            ///< the shaping options, masks and kernels
     int64_t duration;           ///< microseconds
@@ -120,21 +134,6 @@ static const AVOption polaroverture_options[] = {
     { NULL }
 };
 
-AVFILTER_DEFINE_CLASS(polaroverture);
-
-static int query_formats(const AVFilterContext *ctx,
-                         AVFilterFormatsConfig **cfg_in,
-                         AVFilterFormatsConfig **cfg_out)
-{
-    AVFilterFormats *formats = NULL;
-    int ret = ff_polaroverture_render_formats(&formats);
-
-    if (ret < 0)
-        return ret;
-    return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
-}
-PO_QUERY_FORMATS_CTX(query_formats)
-
 static av_cold int init(AVFilterContext *ctx)
 {
     PolarOvertureContext *s = ctx->priv;
@@ -162,12 +161,44 @@ static av_cold void uninit(AVFilterContext *ctx)
     av_frame_free(&s->second_cur);
 }
 
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+/** The OpenCL frames' software format, the same on both inputs. */
+static int opencl_config_output(AVFilterLink *outlink,
+                                enum AVPixelFormat *format)
+{
+    AVFilterContext *ctx = outlink->src;
+    const AVHWFramesContext *frames[2];
+
+    for (int i = 0; i < 2; i++)
+        frames[i] = (const AVHWFramesContext *)
+                    ff_filter_link(ctx->inputs[i])->hw_frames_ctx->data;
+    if (frames[0]->sw_format != frames[1]->sw_format) {
+        av_log(ctx, AV_LOG_ERROR, "The main input's OpenCL frames hold %s "
+               "but the second input's hold %s: both must hold the same "
+               "format (a format filter before hwupload)\n",
+               av_get_pix_fmt_name(frames[0]->sw_format),
+               av_get_pix_fmt_name(frames[1]->sw_format));
+        return AVERROR(EINVAL);
+    }
+    if (!ff_polaroverture_opencl_supported(frames[0]->sw_format)) {
+        av_log(ctx, AV_LOG_ERROR, "OpenCL frames of %s cannot be blended: "
+               "the formats are polaroverture's (8- and 16-bit planar YUV, "
+               "with alpha, GBR(A)P, gray), nv12, p010 and p016\n",
+               av_get_pix_fmt_name(frames[0]->sw_format));
+        return AVERROR(EINVAL);
+    }
+    *format = frames[0]->sw_format;
+    return ff_polaroverture_opencl_output_frames(outlink);
+}
+#endif
+
 static int config_output(AVFilterLink *outlink)
 {
     AVFilterContext *ctx = outlink->src;
     PolarOvertureContext *s = ctx->priv;
     AVFilterLink *mainlink = ctx->inputs[0];
     AVFilterLink *secondlink = ctx->inputs[1];
+    enum AVPixelFormat format = outlink->format;
     int ret;
 
     if (mainlink->w != secondlink->w || mainlink->h != secondlink->h) {
@@ -187,10 +218,19 @@ static int config_output(AVFilterLink *outlink)
     ff_polaroverture_input_init(&s->in[0], mainlink, "main");
     ff_polaroverture_input_init(&s->in[1], secondlink, "second");
 
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+    if (s->opencl && (ret = opencl_config_output(outlink, &format)) < 0)
+        return ret;
+#endif
     ret = ff_polaroverture_render_config(ctx, &s->render, outlink->w,
-                                         outlink->h, outlink->format);
+                                         outlink->h, format);
     if (ret < 0)
         return ret;
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+    if (s->opencl &&
+        (ret = ff_polaroverture_opencl_config(ctx, &s->gpu, &s->render)) < 0)
+        return ret;
+#endif
     s->progress_step = ff_polaroverture_progress_step(s->duration,
                                                       outlink->time_base);
     if ((ret = ff_polaroverture_ticks(ctx, "duration", s->duration,
@@ -259,6 +299,13 @@ static int output_blend(AVFilterContext *ctx, const AVFrame *a,
     AVFrame *out;
     int ret;
 
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+    if (s->opencl)
+        ret = ff_polaroverture_opencl_frame(ctx, &s->gpu, &s->render, a, b, t,
+                                            s->duration_pts, s->progress_step,
+                                            &out);
+    else
+#endif
     ret = ff_polaroverture_render_frame(ctx, &s->render, a, b, t,
                                         s->duration_pts, s->progress_step,
                                         &out);
@@ -452,6 +499,23 @@ static int64_t end_pts(const PolarOvertureContext *s)
     return end;
 }
 
+/** An input's frame on to the output as it is. */
+static int pass_on(AVFilterContext *ctx, AVFrame *frame)
+{
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+    PolarOvertureContext *s = ctx->priv;
+    int ret;
+
+    if (s->opencl &&
+        (ret = ff_polaroverture_opencl_adopt(ctx, &s->gpu, &s->render,
+                                             &frame)) < 0) {
+        av_frame_free(&frame);
+        return ret;
+    }
+#endif
+    return ff_filter_frame(ctx->outputs[0], frame);
+}
+
 static int pass_second(AVFilterContext *ctx, AVFrame *frame)
 {
     PolarOvertureContext *s = ctx->priv;
@@ -463,7 +527,7 @@ static int pass_second(AVFilterContext *ctx, AVFrame *frame)
     }
     frame->pts = s->start_pts + t;
     s->last_out_pts = frame->pts;
-    return ff_filter_frame(ctx->outputs[0], frame);
+    return pass_on(ctx, frame);
 }
 
 static int activate_after(AVFilterContext *ctx)
@@ -629,7 +693,7 @@ static int pass_main(AVFilterContext *ctx, AVFrame *frame)
     s->pending_passes = 0;
     s->last_out_pts = frame->pts;
     ff_filter_set_ready(ctx, 100);
-    return ff_filter_frame(ctx->outputs[0], frame);
+    return pass_on(ctx, frame);
 }
 
 static int activate(AVFilterContext *ctx)
@@ -733,6 +797,22 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
                                            args, res, res_len, flags);
 }
 
+#if CONFIG_POLAROVERTURE_FILTER
+AVFILTER_DEFINE_CLASS(polaroverture);
+
+static int query_formats(const AVFilterContext *ctx,
+                         AVFilterFormatsConfig **cfg_in,
+                         AVFilterFormatsConfig **cfg_out)
+{
+    AVFilterFormats *formats = NULL;
+    int ret = ff_polaroverture_render_formats(&formats);
+
+    if (ret < 0)
+        return ret;
+    return ff_set_common_formats2(ctx, cfg_in, cfg_out, formats);
+}
+PO_QUERY_FORMATS_CTX(query_formats)
+
 static const AVFilterPad polaroverture_inputs[] = {
     {
         .name = "main",
@@ -767,3 +847,111 @@ const PO_FILTER ff_vf_polaroverture = {
     FILTER_OUTPUTS(polaroverture_outputs),
     FILTER_QUERY_FUNC2(query_formats),
 };
+#endif
+
+#if CONFIG_POLAROVERTURE_OPENCL_FILTER
+AVFILTER_DEFINE_CLASS_EXT(polaroverture_opencl, "polaroverture_opencl",
+                          polaroverture_options);
+
+/* software formats too, so that software frames get config_input's advice
+ * rather than a failed format negotiation */
+static int opencl_query_formats(const AVFilterContext *ctx,
+                                AVFilterFormatsConfig **cfg_in,
+                                AVFilterFormatsConfig **cfg_out)
+{
+    AVFilterFormats *formats = NULL;
+    int ret = ff_polaroverture_render_formats(&formats);
+
+    if (ret < 0 || (ret = ff_add_format(&formats, AV_PIX_FMT_OPENCL)) < 0 ||
+        (ret = ff_set_common_formats2(ctx, cfg_in, cfg_out, formats)) < 0)
+        return ret;
+#if PO_COLOR_NEGOTIATION
+    /* each link its own color space and range: between inputs that differ,
+     * one for all would need a conversion, which OpenCL frames cannot have
+     * (the output's frames have the main input's) */
+    for (int i = 0; i < 3; i++) {
+        AVFilterFormatsConfig *cfg = i < 2 ? cfg_in[i] : cfg_out[0];
+        if ((ret = ff_formats_ref(ff_all_color_spaces(), &cfg->color_spaces)) < 0 ||
+            (ret = ff_formats_ref(ff_all_color_ranges(), &cfg->color_ranges)) < 0)
+            return ret;
+    }
+#endif
+    return 0;
+}
+PO_QUERY_FORMATS_CTX(opencl_query_formats)
+
+static av_cold int opencl_init(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+    int ret = ff_opencl_filter_init(ctx);
+
+    if (ret < 0)
+        return ret;
+    s->opencl = 1;
+    return init(ctx);
+}
+
+static av_cold void opencl_uninit(AVFilterContext *ctx)
+{
+    PolarOvertureContext *s = ctx->priv;
+
+    uninit(ctx);
+    ff_polaroverture_opencl_uninit(ctx, &s->gpu);
+    ff_opencl_filter_uninit(ctx);
+}
+
+static int opencl_config_input(AVFilterLink *inlink)
+{
+    AVFilterContext *ctx = inlink->dst;
+
+    if (inlink->format != AV_PIX_FMT_OPENCL ||
+        !ff_filter_link(inlink)->hw_frames_ctx) {
+        av_log(ctx, AV_LOG_ERROR, "The %s input has %s frames, not OpenCL "
+               "frames: upload them to an OpenCL device with hwupload (with "
+               "-init_hw_device opencl=gpu -filter_hw_device gpu)\n",
+               inlink == ctx->inputs[0] ? "main" : "second",
+               av_get_pix_fmt_name(inlink->format));
+        return AVERROR(EINVAL);
+    }
+    return ff_opencl_filter_config_input(inlink);
+}
+
+static const AVFilterPad polaroverture_opencl_inputs[] = {
+    {
+        .name         = "main",
+        .type         = AVMEDIA_TYPE_VIDEO,
+        .config_props = opencl_config_input,
+    },
+    {
+        .name         = "second",
+        .type         = AVMEDIA_TYPE_VIDEO,
+        .config_props = opencl_config_input,
+    },
+};
+
+static const AVFilterPad polaroverture_opencl_outputs[] = {
+    {
+        .name         = "default",
+        .type         = AVMEDIA_TYPE_VIDEO,
+        .config_props = config_output,
+    },
+};
+
+const PO_FILTER ff_vf_polaroverture_opencl = {
+    PO_PUBLIC(name)        = "polaroverture_opencl",
+    PO_PUBLIC(description) = NULL_IF_CONFIG_SMALL("Transition between two "
+                                                  "videos along a polar "
+                                                  "curve, on OpenCL frames."),
+    PO_PUBLIC(priv_class)  = &polaroverture_opencl_class,
+    PO_PUBLIC(flags)       = AVFILTER_FLAG_HWDEVICE,
+    .priv_size             = sizeof(PolarOvertureContext),
+    .init                  = opencl_init,
+    .uninit                = opencl_uninit,
+    .activate              = activate,
+    .process_command       = process_command,
+    FILTER_INPUTS(polaroverture_opencl_inputs),
+    FILTER_OUTPUTS(polaroverture_opencl_outputs),
+    FILTER_QUERY_FUNC2(opencl_query_formats),
+    .flags_internal        = FF_FILTER_FLAG_HWFRAME_AWARE,
+};
+#endif

@@ -1,5 +1,6 @@
 # Every command line of the examples in doc/polaroverture.texi,
-# doc/polarmask.texi and doc/polarswitch.texi runs, on inputs made here
+# doc/polarmask.texi, doc/polarswitch.texi and doc/polaroverture_opencl.texi
+# runs, on inputs made here
 # with the names they use (the live show through an RTMP server, in
 # live_rtmp.sh).
 . "$TOP/tests/integration/lib.sh"
@@ -17,10 +18,11 @@ for cam in testsrc2 testsrc smptehdbars; do
 done
 
 # the lines between @example and @end example, with @@, @{ and @} unescaped
-cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" "$TOP/doc/polarswitch.texi" |
+cat "$TOP/doc/polaroverture.texi" "$TOP/doc/polarmask.texi" "$TOP/doc/polarswitch.texi" \
+    "$TOP/doc/polaroverture_opencl.texi" |
     sed -n '/^@example$/,/^@end example$/p' | grep -v '^@' |
     sed 's/@@/@/g; s/@{/{/g; s/@}/}/g' > examples.txt
-check "the docs have their twelve command lines" test "$(wc -l < examples.txt)" -eq 12
+check "the docs have their thirteen command lines" test "$(wc -l < examples.txt)" -eq 13
 
 # run_example N LINE: the example's own words, run with the built ffmpeg
 run_example() {
@@ -90,7 +92,7 @@ if [ -n "${POLAROVERTURE_SANITIZED:-}" ]; then
     ok "show.mp4 lasts 20 s # SKIP under sanitizers"
     show=
 fi
-for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52 mask-wipe.mp4:7 $show; do
+for f in soft-iris.mp4:11 rose-spin.mp4:8 live.mp4:9.52 mask-wipe.mp4:7 gpu.mp4:8 $show; do
     got=$("$FFPROBE" -v error -show_entries format=duration -of csv=p=0 "${f%:*}")
     check "${f%:*} lasts ${f#*:} s (got $got)" awk -v g="$got" -v w="${f#*:}" 'BEGIN { exit !(g - w < 0.05 && w - g < 0.05) }'
 done
@@ -128,6 +130,7 @@ for opt in curve x0 y0 duration offset reach timing softness easing invert angle
 done
 MANWIDTH=100 man -l "$BUILD/ffmpeg/doc/ffmpeg-filters.1" 2>/dev/null > manual.txt
 check "man ffmpeg-filters has the polarmask section" grep -q "^   polarmask$" manual.txt
+check "man ffmpeg-filters has the polaroverture_opencl section" grep -q "^   polaroverture_opencl$" manual.txt
 
 # make install puts ffmpeg, ffprobe, zmqsend, the man page and the slideshow
 # tool under the prefix; it is the default build's target (another version's

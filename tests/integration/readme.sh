@@ -46,6 +46,20 @@ check_eq "different frame rates: 30 fps, the faster input's; no audio" \
 check_eq "different frame rates: 180 frames of the first and 125 of the second" \
     "$("$FFPROBE" -v error -count_frames -show_entries stream=nb_read_frames -of csv=p=0 out.mp4)" 305
 transition out.mp4 4 6 2
+mv out.mp4 rates.mp4
+
+# --- on the GPU: the filter's frames are those of the line above, which
+# the CPU made (before encoding: the second clip's frames keep their own
+# color properties on the GPU, which makes libx264's output differ)
+cmd=$(example "On the GPU (OpenCL)")
+check "the README has the OpenCL example" test -n "$cmd"
+eval "timeout 300 $cmd" > gpu.log 2>&1
+check_eq "OpenCL: runs" "$?" 0
+transition gpu.mp4 4 6 2
+frames_of() { eval "timeout 300 $(echo "$1" | sed 's/ [a-z]*\.mp4$/ -f framemd5 -/')" 2>/dev/null | grep -v '^#'; }
+gpu=$(frames_of "$cmd") cpu=$(frames_of "$(example "Different frame rates")")
+check "OpenCL: the CPU line's $(echo "$cpu" | wc -l) frames, before encoding (framemd5)" \
+    test -n "$cpu" -a "$gpu" = "$cpu"
 
 # --- the slideshow: 3 s stills around a 2 s clip, 1 s transitions
 ff -f lavfi -i "testsrc2=s=320x240" -frames:v 1 a.jpg

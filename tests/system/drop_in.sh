@@ -11,11 +11,14 @@ probe() { "$FFPROBE" -v error "$@"; }
 # --- ffmpeg -filters: the system's list plus exactly the two filters
 /usr/bin/ffmpeg -hide_banner -filters >system.filters 2>&1
 "$sysbin/ffmpeg" -hide_banner -filters >dropin.filters 2>&1
-check_eq "ffmpeg -filters: the drop-in adds polaroverture, polarmask and polarswitch, nothing else" \
+# (polaroverture_opencl where the system's libavfilter has OpenCL)
+added="polaroverture polarmask polarswitch"
+! grep -q -- '--enable-opencl' "$SYSTEM/system.txt" || added="polaroverture polaroverture_opencl polarmask polarswitch"
+check_eq "ffmpeg -filters: the drop-in adds $added, nothing else" \
     "$(diff system.filters dropin.filters | sed -n 's/^> *[^ ]* *\([a-z0-9_]*\) .*/\1/p' | tr '\n' ' ')$(diff system.filters dropin.filters | grep -c '^<')" \
-    "polaroverture polarmask polarswitch 0"
-check_eq "ffmpeg -filters: as many filters as the system's plus 3" \
-    "$(grep -c -- '->' dropin.filters)" "$(($(grep -c -- '->' system.filters) + 3))"
+    "$added 0"
+check_eq "ffmpeg -filters: as many filters as the system's plus $(echo $added | wc -w)" \
+    "$(grep -c -- '->' dropin.filters)" "$(($(grep -c -- '->' system.filters) + $(echo $added | wc -w)))"
 # the library itself: same soname, same exported symbols and versions
 syslib=$(sed -n 's/^library //p' "$SYSTEM/system.txt")
 exports() { objdump -T "$1" | awk '$2 == "g" && $(NF - 1) ~ /^LIBAV/ { print $(NF - 1), $NF }' | sort; }

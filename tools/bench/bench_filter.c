@@ -26,6 +26,12 @@
  * a frame pushed to its output frame outside a transition (the latency
  * the filter adds).
  *
+ * opencl WIDTH HEIGHT PIX_FMT ITERATIONS: on OpenCL frames uploaded once
+ * (resident, as a GPU pipeline has them), at p = 0.5: "ocl_ms cpu_ms
+ * wipe_ms fade_ms", the median frame of polaroverture_opencl, of
+ * polaroverture between hwdownload and hwupload, and of xfade_opencl's
+ * wipeleft and fade.
+ *
  * passthrough: the filter NEXT (an in-place filter: lutyuv, drawbox) on
  * frames that polaroverture passes on before its transition, against the
  * same after xfade before its transition and alone: "alone_ms po_ms
@@ -42,6 +48,7 @@
 #include "libavfilter/buffersrc.h"
 #include "libavutil/cpu.h"
 #include "libavutil/frame.h"
+#include "libavutil/hwcontext.h"
 #include "libavutil/mem.h"
 #include "libavutil/pixdesc.h"
 #include "libavutil/time.h"
@@ -239,6 +246,35 @@ static int bench_switch(int w, int h, enum AVPixelFormat fmt, int threads,
     return 0;
 }
 
+/* DESC from the sources src[] (its inputs NAMES) to END ("[out]"), and the
+ * graph's configuration */
+static void parse_chain(AVFilterGraph *graph, const char *desc,
+                        AVFilterContext **src, const char *const *names,
+                        int nb_in, AVFilterContext *end)
+{
+    AVFilterInOut *inputs = NULL, *outputs = NULL;
+    int ret;
+
+    for (int i = nb_in - 1; i >= -1; i--) {
+        AVFilterInOut *io = avfilter_inout_alloc();
+        if (!io || !(io->name = av_strdup(i < 0 ? "out" : names[i])))
+            die("inout", AVERROR(ENOMEM));
+        io->filter_ctx = i < 0 ? end : src[i];
+        if (i < 0) {
+            io->next = inputs;
+            inputs = io;
+        } else {
+            io->next = outputs;
+            outputs = io;
+        }
+    }
+    if ((ret = avfilter_graph_parse_ptr(graph, desc, &inputs, &outputs, NULL)) < 0 ||
+        (ret = avfilter_graph_config(graph, NULL)) < 0)
+        die(desc, ret);
+    avfilter_inout_free(&inputs);
+    avfilter_inout_free(&outputs);
+}
+
 /* the median frame of "[in0][in1]before,next" (or "[in0]next"), each frame
  * pushed without a reference kept: writable, as a decoder's */
 static double passthrough_chain(const char *before, const char *next, int w,
@@ -246,7 +282,6 @@ static double passthrough_chain(const char *before, const char *next, int w,
 {
     AVFilterGraph *graph = avfilter_graph_alloc();
     AVFilterContext *src[2], *sink;
-    AVFilterInOut *outputs = NULL, *inputs = NULL;
     AVFrame *in = make_frame(w, h, fmt, 1), *second = make_frame(w, h, fmt, 2);
     AVFrame *out = av_frame_alloc(), *swap;
     double *t = av_malloc_array(iters, sizeof(*t)), ms;
@@ -273,25 +308,7 @@ static double passthrough_chain(const char *before, const char *next, int w,
         snprintf(desc, sizeof(desc), "[in0][in1]%s,%s[out]", before, next);
     else
         snprintf(desc, sizeof(desc), "[in0]%s[out]", next);
-    for (int i = nb_in - 1; i >= -1; i--) {
-        AVFilterInOut *io = avfilter_inout_alloc();
-        if (!io)
-            die("inout", AVERROR(ENOMEM));
-        io->name = av_strdup(i < 0 ? "out" : i ? "in1" : "in0");
-        io->filter_ctx = i < 0 ? sink : src[i];
-        if (i < 0) {
-            io->next = inputs;
-            inputs = io;
-        } else {
-            io->next = outputs;
-            outputs = io;
-        }
-    }
-    if ((ret = avfilter_graph_parse_ptr(graph, desc, &inputs, &outputs, NULL)) < 0 ||
-        (ret = avfilter_graph_config(graph, NULL)) < 0)
-        die(desc, ret);
-    avfilter_inout_free(&inputs);
-    avfilter_inout_free(&outputs);
+    parse_chain(graph, desc, src, (const char *const[]){ "in0", "in1" }, nb_in, sink);
 
     /* a frame ahead: polaroverture passes one on once the next has come */
     for (int i = 0; i <= iters; i++) {
@@ -322,6 +339,106 @@ static double passthrough_chain(const char *before, const char *next, int w,
     av_frame_free(&out);
     av_free(t);
     return ms;
+}
+
+/* the median frame of DESC ("[a][b]...[out]") on two OpenCL frames; with
+ * upload, [out] goes through hwupload to the sink */
+static double opencl_chain(const char *desc, int upload, AVBufferRef *device,
+                           AVBufferRef *frames, AVFrame **hw, int iters)
+{
+    AVFilterGraph *graph = avfilter_graph_alloc();
+    AVFilterContext *src[2], *sink, *end;
+    AVFrame *out = av_frame_alloc();
+    double *t = av_malloc_array(iters, sizeof(*t)), ms;
+    const AVHWFramesContext *fc = (const AVHWFramesContext *)frames->data;
+    int ret;
+
+    if (!graph || !out || !t)
+        die("opencl", AVERROR(ENOMEM));
+    for (int i = 0; i < 2; i++) {
+        AVBufferSrcParameters *par = av_buffersrc_parameters_alloc();
+        if (!par ||
+            !(src[i] = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("buffer"),
+                                                   i ? "b" : "a")))
+            die("opencl source", AVERROR(ENOMEM));
+        par->format = AV_PIX_FMT_OPENCL;
+        par->width = fc->width;
+        par->height = fc->height;
+        par->time_base = (AVRational){ 1, 1000 };
+        par->frame_rate = (AVRational){ 1000, 1 };
+        par->sample_aspect_ratio = (AVRational){ 1, 1 };
+        par->hw_frames_ctx = frames;
+        ret = av_buffersrc_parameters_set(src[i], par);
+        av_free(par);
+        if (ret < 0 || (ret = avfilter_init_str(src[i], NULL)) < 0)
+            die("opencl source", ret);
+    }
+    if ((ret = avfilter_graph_create_filter(&sink, avfilter_get_by_name("buffersink"),
+                                            "out", NULL, NULL, graph)) < 0)
+        die("buffersink", ret);
+    end = sink;
+    if (upload) {
+        /* hwupload takes its device before its initialisation */
+        if (!(end = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("hwupload"), "up")) ||
+            !(end->hw_device_ctx = av_buffer_ref(device)))
+            die("hwupload", AVERROR(ENOMEM));
+        if ((ret = avfilter_init_str(end, NULL)) < 0 ||
+            (ret = avfilter_link(end, 0, sink, 0)) < 0)
+            die("hwupload", ret);
+    }
+    parse_chain(graph, desc, src, (const char *const[]){ "a", "b" }, 2, end);
+    /* the first frame lasts to half-way into a transition of 60 s */
+    push_pull(src, 2, sink, hw, out, 0, 30000);
+    for (int i = 0; i < iters; i++)
+        t[i] = push_pull(src, 2, sink, hw, out, 30000 + i, 1);
+    ms = median(t, iters);
+    avfilter_graph_free(&graph);
+    av_frame_free(&out);
+    av_free(t);
+    return ms;
+}
+
+static int bench_opencl(int w, int h, enum AVPixelFormat fmt, int iters)
+{
+    AVBufferRef *device = NULL, *frames;
+    AVHWFramesContext *fc;
+    AVFrame *hw[2];
+    char cpu[512];
+    int ret;
+
+    if ((ret = av_hwdevice_ctx_create(&device, AV_HWDEVICE_TYPE_OPENCL, NULL, NULL, 0)) < 0)
+        die("OpenCL device", ret);
+    if (!(frames = av_hwframe_ctx_alloc(device)))
+        die("OpenCL frames", AVERROR(ENOMEM));
+    fc = (AVHWFramesContext *)frames->data;
+    fc->format = AV_PIX_FMT_OPENCL;
+    fc->sw_format = fmt;
+    fc->width = w;
+    fc->height = h;
+    if ((ret = av_hwframe_ctx_init(frames)) < 0)
+        die("OpenCL frames", ret);
+    for (int i = 0; i < 2; i++) {
+        AVFrame *sw = make_frame(w, h, fmt, i + 1);
+        if (!(hw[i] = av_frame_alloc()))
+            die("frame", AVERROR(ENOMEM));
+        if ((ret = av_hwframe_get_buffer(frames, hw[i], 0)) < 0 ||
+            (ret = av_hwframe_transfer_data(hw[i], sw, 0)) < 0)
+            die("upload", ret);
+        av_frame_free(&sw);
+    }
+    snprintf(cpu, sizeof(cpu), "[a]hwdownload,format=%s[a1];[b]hwdownload,format=%s[b1];"
+             "[a1][b1]polaroverture=duration=60[out]",
+             av_get_pix_fmt_name(fmt), av_get_pix_fmt_name(fmt));
+    printf("%.4f %.4f %.4f %.4f\n",
+           opencl_chain("[a][b]polaroverture_opencl=duration=60[out]", 0, device, frames, hw, iters),
+           opencl_chain(cpu, 1, device, frames, hw, iters),
+           opencl_chain("[a][b]xfade_opencl=transition=wipeleft:duration=60[out]", 0, device, frames, hw, iters),
+           opencl_chain("[a][b]xfade_opencl=transition=fade:duration=60[out]", 0, device, frames, hw, iters));
+    for (int i = 0; i < 2; i++)
+        av_frame_free(&hw[i]);
+    av_buffer_unref(&frames);
+    av_buffer_unref(&device);
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -362,6 +479,13 @@ int main(int argc, char **argv)
             die("arguments", AVERROR(EINVAL));
         return bench_switch(atoi(argv[2]), atoi(argv[3]), fmt, atoi(argv[5]),
                             atoi(argv[6]), argv[7]);
+    }
+    if (argc == 6 && !strcmp(argv[1], "opencl")) {
+        fmt = av_get_pix_fmt(argv[4]);
+        if (fmt == AV_PIX_FMT_NONE || atoi(argv[2]) <= 0 || atoi(argv[3]) <= 0 ||
+            atoi(argv[5]) <= 0)
+            die("arguments", AVERROR(EINVAL));
+        return bench_opencl(atoi(argv[2]), atoi(argv[3]), fmt, atoi(argv[5]));
     }
     if (argc == 7 && !strcmp(argv[1], "passthrough")) {
         int pw = atoi(argv[2]), ph = atoi(argv[3]), n = atoi(argv[5]);

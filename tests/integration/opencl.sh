@@ -1,0 +1,108 @@
+# polaroverture_opencl: downloaded, its frames are polaroverture's, bit for
+# bit, for each kind of edge, each format family and a command mid-stream;
+# the errors say what to add.
+. "$TOP/tests/integration/lib.sh"
+cd "$WORK" || exit 1
+
+if ! "$FFMPEG" -hide_banner -buildconf 2>/dev/null | grep -q -- '--enable-opencl'; then
+    ok "polaroverture_opencl # SKIP: this build has no OpenCL"
+    exit 0
+fi
+check "the build has polaroverture_opencl" sh -c \
+    '"$0" -hide_banner -filters 2>/dev/null | grep -q " polaroverture_opencl "' "$FFMPEG"
+# an OpenCL build is tested on a device: pocl (tools/install-deps) if no other
+if ! ff -v verbose -init_hw_device opencl=gpu -filter_complex testsrc2=s=16x16:d=0.04 \
+        -f framecrc /dev/null 2>device.log; then
+    notok "an OpenCL device (pocl-opencl-icd): $(tail -n 1 device.log)"
+    exit 0
+fi
+ok "an OpenCL device: $(sed -n 's/^\[OpenCL @ [^]]*\] [0-9.]*: //p' device.log | head -n 1)"
+
+GPU="-init_hw_device opencl=gpu -filter_hw_device gpu"
+# same FORMAT OPTIONS [SIZE] [PRE]: the transition of two sources on the GPU
+# and on the CPU (PRE before the main input's upload: sendcmd), compared
+same() {
+    fmt=$1 opts=$2 size=${3:-96x64} pre=${4:-}
+    a="testsrc2=s=$size:r=25:d=1${pre:+,$pre}"
+    b="smptehdbars=s=$size:r=25:d=1"
+    gpu=$(ff $GPU -filter_complex "$a,format=$fmt,hwupload[a];$b,format=$fmt,hwupload[b];[a][b]polaroverture_opencl=$opts,hwdownload,format=$fmt" \
+          -bitexact -f framecrc - 2>gpu.log | awk -F', *' '/^[0-9]/ { print $2, $6 }')
+    cpu=$(crc_of "$(echo "$a" | sed 's/polaroverture_opencl/polaroverture/g'),format=$fmt[a];$b,format=$fmt[b];[a][b]polaroverture=$opts")
+    # 30 frames (the second input from 0.2 s for 1 s), the transition's
+    # unlike either end
+    n=$(echo "$cpu" | wc -l) distinct=$(echo "$cpu" | awk '{ print $2 }' | sort -u | wc -l)
+    if [ -n "$cpu" ] && [ "$gpu" = "$cpu" ] && [ "$n" -eq 30 ] && [ "$distinct" -ge 8 ]; then
+        ok "$fmt $size, $opts${pre:+, $pre}: the CPU filter's $n frames ($distinct different)"
+    else
+        notok "$fmt $size, $opts${pre:+, $pre}: the CPU filter's frames (got $(echo "$gpu" | wc -l), $n of the CPU's, $distinct different)"
+        tail -n 3 gpu.log | sed 's/^/#   /'
+        echo "$gpu" > gpu.crc
+        echo "$cpu" > cpu.crc
+        diff gpu.crc cpu.crc | head -n 6 | sed 's/^/#   /'
+    fi
+}
+
+# the edges: hard, soft, inverted, eased, spinning, area timing, fade
+O=offset=0.2:duration=0.6
+for opts in "$O" "$O:softness=0.3" "$O:invert=1" "$O:invert=1:softness=0.4" "$O:easing=inout" \
+            "$O:spin=2:curve=rose3" "$O:spin=3:softness=0.5:curve=cardioid" "$O:curve=rose3:timing=area" \
+            "$O:curve=rose3:timing=area:softness=0.3" "$O:transition=fade" "$O:curve=lemniscate:angle=half:x0=0:y0=H"; do
+    same yuv420p "$opts"
+done
+# the format families: 4:2:0 with alpha, 4:2:2, 4:4:4 of odd size, 16 bits,
+# GBR with alpha, gray
+for fmt in yuva420p yuv422p yuv440p gbrap gray gray16 yuv444p16 yuva444p16 gbrap16; do
+    same "$fmt" "$O:softness=0.2:spin=1"
+done
+same yuv444p "$O:softness=0.2" 97x63
+same gbrp16 "$O:curve=cossin" 97x63
+# commands mid-transition: a new shape (uploaded again) and a new edge
+same yuv420p "$O" 96x64 "sendcmd=c='0.4 polaroverture_opencl curve rose3;0.5 polaroverture_opencl softness 0.3'"
+
+# nv12 and p010 need two-channel (CL_RG) images
+if ff $GPU -filter_complex testsrc2=s=64x48:d=0.04,format=nv12,hwupload,hwdownload,format=nv12 \
+        -f framecrc /dev/null 2>/dev/null; then
+    same nv12 "$O:softness=0.3"
+else
+    ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
+    ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
+fi
+
+# --- errors
+out=$(ff -filter_complex "testsrc2=s=96x64:d=0.2[a];smptehdbars=s=96x64:d=0.2[b];[a][b]polaroverture_opencl" -f framecrc /dev/null 2>&1)
+rc=$?
+check "software frames: a clean error (exit status $rc)" failed_cleanly "$rc"
+check "software frames: the error says to upload them to an OpenCL device" sh -c 'echo "$0" | grep -q "$1"' "$out" \
+    "The main input has yuv420p frames, not OpenCL frames: upload them to an OpenCL device with hwupload (with -init_hw_device opencl=gpu -filter_hw_device gpu)"
+out=$(ff $GPU -filter_complex "testsrc2=s=96x64:d=0.2,format=yuv420p,hwupload[a];smptehdbars=s=96x64:d=0.2,format=yuv444p,hwupload[b];[a][b]polaroverture_opencl" -f framecrc /dev/null 2>&1)
+rc=$?
+check "OpenCL frames of two formats: a clean error (exit status $rc)" failed_cleanly "$rc"
+check "OpenCL frames of two formats: the error names both" sh -c 'echo "$0" | grep -q "$1"' "$out" \
+    "The main input's OpenCL frames hold yuv420p but the second input's hold yuv444p: both must hold the same format (a format filter before hwupload)"
+out=$(ff -filter_complex "testsrc2=s=96x64:d=0.2,format=yuv420p,hwupload[a];smptehdbars=s=96x64:d=0.2,format=yuv420p,hwupload[b];[a][b]polaroverture_opencl" -f framecrc /dev/null 2>&1)
+rc=$?
+check "no OpenCL device: a clean error (exit status $rc)" failed_cleanly "$rc"
+# hwupload's own message: what to add is a device
+check "no OpenCL device: the error asks for a device" sh -c 'echo "$0" | grep -q "hardware device"' "$out"
+
+# --- doc/opencl.md's lines: the upload one gives the CPU filter's frames;
+# the VAAPI one needs a VAAPI device and the drop-in
+ff -filter_complex "testsrc2=s=320x240:r=25:d=4,format=yuv420p" -c:v mpeg4 -q:v 5 first.mp4
+ff -filter_complex "smptehdbars=s=320x240:r=25:d=4,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
+sed -n 's/^    //p' "$TOP/doc/opencl.md" |
+    awk '/\\$/ { sub(/ *\\$/, " "); buf = buf $0; next } { print buf $0; buf = "" }' | grep -E '^(build/bin/)?ffmpeg ' > doc-lines.txt
+check_eq "doc/opencl.md has its two command lines" "$(wc -l < doc-lines.txt | tr -d ' ')" 2
+upload=$(sed -n 1p doc-lines.txt)
+cpu=$(echo "$upload" | sed 's/,hwupload//g; s/polaroverture_opencl=/polaroverture=/; s/,hwdownload,format=yuv420p//; s/gpu-rose\.mp4/cpu-rose.mp4/')
+eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${upload#build/bin/ffmpeg }" > doc1.log 2>&1
+check_eq "doc/opencl.md, the upload line: runs" "$?" 0
+eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${cpu#build/bin/ffmpeg }" > doc1cpu.log 2>&1
+check_eq "doc/opencl.md, the upload line: the CPU filter's frames, decoded" \
+    "$(ff -i gpu-rose.mp4 -f framemd5 - | grep -v '^#')" "$(ff -i cpu-rose.mp4 -f framemd5 - | grep -v '^#')"
+if [ -e /dev/dri/renderD128 ] && [ -x "$SYSTEM/bin/ffmpeg" ]; then
+    vaapi=$(sed -n 2p doc-lines.txt)
+    eval "timeout 300 \"\$SYSTEM/bin/ffmpeg\" -nostdin -y -hide_banner -loglevel error ${vaapi#ffmpeg }" > doc2.log 2>&1
+    check_eq "doc/opencl.md, the VAAPI line: runs with the drop-in" "$?" 0
+else
+    ok "doc/opencl.md, the VAAPI line # SKIP: no VAAPI device (/dev/dri/renderD128) or no drop-in here"
+fi
