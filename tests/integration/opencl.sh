@@ -59,10 +59,27 @@ same gbrp16 "$O:curve=cossin" 97x63
 # commands mid-transition: a new shape (uploaded again) and a new edge
 same yuv420p "$O" 96x64 "sendcmd=c='0.4 polaroverture_opencl curve rose3;0.5 polaroverture_opencl softness 0.3'"
 
-# nv12 and p010 need two-channel (CL_RG) images
+# nv12 and p010 need two-channel (CL_RG) images. They are compared with the
+# CPU filter on the same samples in planar layout: nv12 as yuv420p (a
+# lossless reordering), p010's 16-bit words as yuv420p16 (read as p016,
+# whose layout is p010's, so that no sample is rescaled)
 if ff $GPU -filter_complex testsrc2=s=64x48:d=0.04,format=nv12,hwupload,hwdownload,format=nv12 \
         -f framecrc /dev/null 2>/dev/null; then
-    same nv12 "$O:softness=0.3"
+    a="testsrc2=s=96x64:r=25:d=1,format=yuv420p" b="smptehdbars=s=96x64:r=25:d=1,format=yuv420p"
+    opts="$O:softness=0.3"
+    gpu=$(ff $GPU -filter_complex "$a,format=nv12,hwupload[a];$b,format=nv12,hwupload[b];[a][b]polaroverture_opencl=$opts,hwdownload,format=nv12,format=yuv420p" \
+          -bitexact -f framecrc - | awk -F', *' '/^[0-9]/ { print $2, $6 }')
+    cpu=$(crc_of "$a,format=nv12,format=yuv420p[a];$b,format=nv12,format=yuv420p[b];[a][b]polaroverture=$opts")
+    check "nv12, $opts: the CPU filter's $(echo "$cpu" | wc -l) frames on yuv420p" test -n "$cpu" -a "$gpu" = "$cpu"
+    raw="-f rawvideo -s 96x64 -r 25"
+    ff -filter_complex "$a,format=p010le" -f rawvideo a.p010 && ff -filter_complex "$b,format=p010le" -f rawvideo b.p010
+    ff $GPU $raw -pix_fmt p010le -i a.p010 $raw -pix_fmt p010le -i b.p010 \
+        -filter_complex "[0]hwupload[a];[1]hwupload[b];[a][b]polaroverture_opencl=$opts,hwdownload,format=p010le" -f rawvideo out.p010
+    gpu=$(ff $raw -pix_fmt p016le -i out.p010 -vf format=yuv420p16le -bitexact -f framecrc - | awk -F', *' '/^[0-9]/ { print $2, $6 }')
+    cpu=$(ff $raw -pix_fmt p016le -i a.p010 $raw -pix_fmt p016le -i b.p010 \
+          -filter_complex "[0]format=yuv420p16le[a];[1]format=yuv420p16le[b];[a][b]polaroverture=$opts" -bitexact -f framecrc - |
+          awk -F', *' '/^[0-9]/ { print $2, $6 }')
+    check "p010, $opts: the CPU filter's $(echo "$cpu" | wc -l) frames on yuv420p16 of the same words" test -n "$cpu" -a "$gpu" = "$cpu"
 else
     ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
     ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
