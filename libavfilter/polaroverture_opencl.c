@@ -79,7 +79,7 @@ int ff_polaroverture_opencl_config(AVFilterContext *avctx, POOpenCL *g,
                          "buffer: %d.\n", r->masks[i].width,
                          r->masks[i].height, cle);
     }
-    g->uploaded = 0;
+    /* the render unit's build just now changed codes_version */
     return 0;
 
 fail:
@@ -92,7 +92,7 @@ static int upload_codes(AVFilterContext *avctx, POOpenCL *g, const PORender *r)
     cl_int cle;
     int err;
 
-    if (g->uploaded && g->codes_version == r->codes_version)
+    if (g->codes_version == r->codes_version)
         return 0;
     for (int i = 0; i < r->nb_masks; i++) {
         cle = clEnqueueWriteBuffer(g->queue, g->codes[i], CL_FALSE, 0,
@@ -106,7 +106,6 @@ static int upload_codes(AVFilterContext *avctx, POOpenCL *g, const PORender *r)
     cle = clFinish(g->queue);
     CL_FAIL_ON_ERROR(AVERROR(EIO), "Failed to upload the masks: %d.\n", cle);
     g->codes_version = r->codes_version;
-    g->uploaded = 1;
     return 0;
 
 fail:

@@ -45,7 +45,6 @@ typedef struct POOpenCL {
     cl_kernel kernel_select, kernel_ramp, kernel_uniform;
     cl_mem codes[2];            ///< the masks' codes, as r->masks[]
     unsigned codes_version;     ///< of the render unit, when uploaded
-    int uploaded;
     float max_sample;           ///< of the format's containers: 255 or 65535
 } POOpenCL;
 
