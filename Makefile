@@ -47,11 +47,26 @@ MINIMAL_FLAGS := --disable-everything --disable-doc --disable-network --disable-
 # libx264 and libx265 make it a GPL build. --disable-autodetect keeps it the
 # same on every machine: only what is listed (and installed by
 # tools/install-deps) is linked.
+# The hardware paths of a GPU pipeline around polaroverture_opencl: VAAPI,
+# DRM, QSV, and CUDA, NVDEC and NVENC, which load NVIDIA's driver at run
+# time. FFmpeg 5.1 has QSV through the Media SDK (oneVPL came in 6.0) and
+# drawtext without harfbuzz (6.1).
+FFMPEG_5 := $(filter 5.%,$(FFMPEG_VERSION))
 FULL_FLAGS := --disable-doc --disable-autodetect --disable-ffplay --enable-gpl \
     --enable-zlib --enable-libzmq --enable-opencl --enable-libx264 --enable-libx265 --enable-libvpx \
     --enable-libdav1d --enable-libmp3lame --enable-libopus --enable-libvorbis \
-    --enable-libwebp --enable-libfreetype --enable-libfontconfig --enable-libharfbuzz \
-    --enable-libfribidi --enable-libsrt --enable-librist
+    --enable-libwebp --enable-libfreetype --enable-libfontconfig \
+    --enable-libfribidi --enable-libsrt --enable-librist \
+    --enable-vaapi --enable-libdrm --enable-ffnvcodec --enable-cuda --enable-cuvid --enable-nvdec --enable-nvenc \
+    $(if $(FFMPEG_5),--enable-libmfx,--enable-libvpl --enable-libharfbuzz)
+
+# CUDA, NVDEC and NVENC need only FFmpeg's nv-codec-headers. FFmpeg 7.1
+# and later want newer ones than Debian 12's (11.1.5.2, which FFmpeg 5.1
+# needs: 12.1 dropped its presets), so the full profile installs trixie's
+# into the build directory.
+NVCODEC_VERSION := 12.1.14.0-1
+NVCODEC_SHA256  := 0ca1a0c85b149646fa6ce4d600584507fdccf5a23d58e668d8701e89cee0c3fb
+DEPS_PREFIX     := $(abspath $(BUILDDIR))/deps
 
 # only what the FATE tests and checkasm need (make check-upstream, check-arch)
 FATE_FLAGS := --disable-everything --disable-doc --disable-network --disable-debug --disable-autodetect \
@@ -76,6 +91,10 @@ FFMPEG_TARGETS += tools/zmqsend
 endif
 ifeq ($(PROFILE),full)
 FFMPEG_FLAGS := $(FULL_FLAGS)
+ifeq ($(FFMPEG_5),)
+CONFIGURE_DEPS := $(STAMP)/nv-codec-headers-$(NVCODEC_VERSION)
+CONFIGURE_ENV  := PKG_CONFIG_PATH=$(DEPS_PREFIX)/lib/pkgconfig$${PKG_CONFIG_PATH:+:$$PKG_CONFIG_PATH}
+endif
 else ifeq ($(PROFILE),fuzz)
 FFMPEG_FLAGS := $(FUZZ_FLAGS)
 else ifeq ($(PROFILE),fate)
@@ -136,9 +155,19 @@ $(STAMP)/flags: FORCE | $(STAMP)/patched
 
 # Other flags: objects of the old configuration go first (FFmpeg's
 # dependencies do not make assembly objects follow a new config.asm).
-$(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched
+$(STAMP)/configured: $(STAMP)/flags $(STAMP)/patched $(CONFIGURE_DEPS)
 	find $(TREE) \( -name '*.o' -o -name '*.a' -o -name '*.d' -o -name '*.so*' \) -type f -delete
-	cd $(TREE) && ./configure $(FFMPEG_FLAGS)
+	cd $(TREE) && $(CONFIGURE_ENV) ./configure $(FFMPEG_FLAGS)
+	touch $@
+
+# (DESTDIR= : "make install DESTDIR=..." is not meant for them)
+$(STAMP)/nv-codec-headers-$(NVCODEC_VERSION):
+	@mkdir -p $(STAMP)
+	tarball=$$(tools/fetch-ffmpeg --orig nv-codec-headers=$(NVCODEC_VERSION) $(NVCODEC_SHA256)) && \
+	rm -rf $(BUILDDIR)/nv-codec-headers $(DEPS_PREFIX)/include/ffnvcodec && \
+	mkdir -p $(BUILDDIR)/nv-codec-headers && \
+	tar -C $(BUILDDIR)/nv-codec-headers --strip-components=1 --no-same-owner -xf $$tarball && \
+	$(MAKE) --no-print-directory -C $(BUILDDIR)/nv-codec-headers PREFIX=$(DEPS_PREFIX) DESTDIR= install
 	touch $@
 
 ffmpeg: $(STAMP)/configured $(addprefix $(TREE)/,$(TREE_FILES))
