@@ -16,7 +16,7 @@ if ! ff -v verbose -init_hw_device opencl=gpu -filter_complex testsrc2=s=16x16:d
     notok "an OpenCL device (pocl-opencl-icd): $(tail -n 1 device.log)"
     exit 0
 fi
-ok "an OpenCL device: $(sed -n 's/^\[OpenCL @ [^]]*\] [0-9.]*: //p' device.log | head -n 1)"
+ok "an OpenCL device: $(sed -n 's/^\[[A-Za-z]* @ [^]]*\] [0-9]*\.[0-9]*: //p' device.log | head -n 1)"
 
 GPU="-init_hw_device opencl=gpu -filter_hw_device gpu"
 # same FORMAT OPTIONS [SIZE] [PRE]: the transition of two sources on the GPU
@@ -103,23 +103,47 @@ check "no OpenCL device: a clean error (exit status $rc)" failed_cleanly "$rc"
 check "no OpenCL device: the error asks for a device" sh -c 'echo "$0" | grep -q "hardware device"' "$out"
 
 # --- doc/opencl.md's lines: the upload one gives the CPU filter's frames;
-# the VAAPI one needs a VAAPI device and the drop-in
+# the VAAPI and NVIDIA ones run where there is such a device, and where
+# there is none, a build with the hardware paths names the device missing
 ff -filter_complex "testsrc2=s=320x240:r=25:d=4,format=yuv420p" -c:v mpeg4 -q:v 5 first.mp4
 ff -filter_complex "smptehdbars=s=320x240:r=25:d=4,format=yuv420p" -c:v mpeg4 -q:v 5 second.mp4
 sed -n 's/^    //p' "$TOP/doc/opencl.md" |
-    awk '/\\$/ { sub(/ *\\$/, " "); buf = buf $0; next } { print buf $0; buf = "" }' | grep -E '^(build/bin/)?ffmpeg ' > doc-lines.txt
-check_eq "doc/opencl.md has its two command lines" "$(wc -l < doc-lines.txt | tr -d ' ')" 2
+    awk '/\\$/ { sub(/ *\\$/, " "); buf = buf $0; next } { print buf $0; buf = "" }' | grep -E '^build/bin/ffmpeg ' > doc-lines.txt
+check_eq "doc/opencl.md has its three command lines" "$(wc -l < doc-lines.txt | tr -d ' ')" 3
+# doc_line N LOG: run doc/opencl.md's Nth line with this build's ffmpeg
+doc_line() {
+    line=$(sed -n "$1p" doc-lines.txt)
+    eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${line#build/bin/ffmpeg }" > "$2" 2>&1
+}
 upload=$(sed -n 1p doc-lines.txt)
 cpu=$(echo "$upload" | sed 's/,hwupload//g; s/polaroverture_opencl=/polaroverture=/; s/,hwdownload,format=yuv420p//; s/gpu-rose\.mp4/cpu-rose.mp4/')
-eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${upload#build/bin/ffmpeg }" > doc1.log 2>&1
+doc_line 1 doc1.log
 check_eq "doc/opencl.md, the upload line: runs" "$?" 0
 eval "timeout 300 \"\$FFMPEG\" -nostdin -y -hide_banner -loglevel error ${cpu#build/bin/ffmpeg }" > doc1cpu.log 2>&1
 check_eq "doc/opencl.md, the upload line: the CPU filter's frames, decoded" \
     "$(ff -i gpu-rose.mp4 -f framemd5 - | grep -v '^#')" "$(ff -i cpu-rose.mp4 -f framemd5 - | grep -v '^#')"
-if [ -e /dev/dri/renderD128 ] && [ -x "$SYSTEM/bin/ffmpeg" ]; then
-    vaapi=$(sed -n 2p doc-lines.txt)
-    eval "timeout 300 \"\$SYSTEM/bin/ffmpeg\" -nostdin -y -hide_banner -loglevel error ${vaapi#ffmpeg }" > doc2.log 2>&1
-    check_eq "doc/opencl.md, the VAAPI line: runs with the drop-in" "$?" 0
-else
-    ok "doc/opencl.md, the VAAPI line # SKIP: no VAAPI device (/dev/dri/renderD128) or no drop-in here"
-fi
+# hw_line N NAME TYPE PRESENT MESSAGE: the line of a hardware path
+hw_line() {
+    if ! "$FFMPEG" -hide_banner -init_hw_device list | grep -qx "$3"; then
+        ok "doc/opencl.md, the $2 line # SKIP: this build has no $3 devices (not the full profile)"
+    elif [ "$4" = yes ]; then
+        doc_line "$1" doc$1.log
+        check_eq "doc/opencl.md, the $2 line: runs" "$?" 0
+    else
+        doc_line "$1" doc$1.log
+        rc=$?
+        # the system's ffmpeg has not got this project's messages
+        msg=$5
+        [ -z "${DROP_IN-}" ] || msg=$(grep -m 1 '^Device creation failed: ' doc$1.log)
+        if failed_cleanly $rc && [ -n "$msg" ] && grep -qxF "$msg" doc$1.log; then
+            ok "doc/opencl.md, the $2 line: no device here, and ffmpeg says so (\"$msg\")"
+        else
+            notok "doc/opencl.md, the $2 line: no device here, and ffmpeg says so (exit status $rc)"
+            tail -n 3 doc$1.log | sed 's/^/#   /'
+        fi
+    fi
+}
+hint="check that it exists and that its driver is installed (-v verbose tells what was tried)."
+hw_line 2 VAAPI vaapi "$([ -e /dev/dri/renderD128 ] && echo yes)" "Cannot open the vaapi device /dev/dri/renderD128: $hint"
+hw_line 3 NVIDIA cuda "$(/sbin/ldconfig -p 2>/dev/null | grep -q 'libcuda\.so\.1 ' && echo yes)" \
+    "Cannot open a cuda device: check that there is one and that its driver is installed (-v verbose tells what was tried)."
