@@ -81,8 +81,13 @@ if ff $GPU -filter_complex testsrc2=s=64x48:d=0.04,format=nv12,hwupload,hwdownlo
           awk -F', *' '/^[0-9]/ { print $2, $6 }')
     check "p010, $opts: the CPU filter's $(echo "$cpu" | wc -l) frames on yuv420p16 of the same words" test -n "$cpu" -a "$gpu" = "$cpu"
 else
-    ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
-    ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
+    # (opencl_oclgrind.sh runs them on a device that has them)
+    if [ -n "${OPENCL_TWO_CHANNEL-}" ]; then
+        notok "nv12 and p010: this OpenCL device has two-channel (CL_RG) images"
+    else
+        ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
+        ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
+    fi
 fi
 
 # --- errors
@@ -101,6 +106,8 @@ rc=$?
 check "no OpenCL device: a clean error (exit status $rc)" failed_cleanly "$rc"
 # hwupload's own message: what to add is a device
 check "no OpenCL device: the error asks for a device" sh -c 'echo "$0" | grep -q "hardware device"' "$out"
+
+[ -z "${OPENCL_DOC_LINES-}" ] || return 0
 
 # --- doc/opencl.md's lines: the upload one gives the CPU filter's frames;
 # the VAAPI and NVIDIA ones run where there is such a device, and where
