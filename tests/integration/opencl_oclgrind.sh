@@ -14,9 +14,12 @@ if ! command -v oclgrind >/dev/null 2>&1; then
     notok "oclgrind is installed (tools/install-deps installs it)"
     exit 0
 fi
-# Oclgrind's runtime is preloaded, and ASan wants to be the first library
-[ -z "${POLAROVERTURE_SANITIZED-}" ] ||
-    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0"
+# ASan finds a new/delete mismatch in Oclgrind's own runtime (and runs
+# opencl.sh's same comparisons on pocl)
+if [ -n "${POLAROVERTURE_SANITIZED-}" ]; then
+    ok "polaroverture_opencl on Oclgrind # SKIP: with ASan, which reports Oclgrind's own new-delete-type-mismatch"
+    exit 0
+fi
 mkdir -p oclgrind-logs
 cat > ffmpeg-oclgrind <<EOS
 #!/bin/sh
