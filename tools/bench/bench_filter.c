@@ -406,6 +406,9 @@ static int bench_opencl(int w, int h, enum AVPixelFormat fmt, int iters)
     char cpu[512];
     int ret;
 
+    /* a build with QSV warns that a device without Intel's media sharing
+     * cannot map QSV frames */
+    av_log_set_level(AV_LOG_ERROR);
     if ((ret = av_hwdevice_ctx_create(&device, AV_HWDEVICE_TYPE_OPENCL, NULL, NULL, 0)) < 0)
         die("OpenCL device", ret);
     if (!(frames = av_hwframe_ctx_alloc(device)))
