@@ -38,3 +38,26 @@ out=$(show --hold 0.2 --duration 0.2 symlink.mp4 a.png -o victim.mp4 2>&1)
 check_eq "an input that is a symlink to -o: refused, the input untouched" "$?:$out:$(cksum < victim.mp4)" \
     "1:$me: -o 'victim.mp4' is the input 'symlink.mp4' (the same file): the show would replace it; write it elsewhere:$sum"
 check_eq "and nothing was written next to it" "$(ls -A | grep -c "^\.$me-" || true)" 0
+
+# --- --background is a colour, checked by FFmpeg's parser: not a piece of
+# graph (it went into every graph as given)
+ff -filter_complex "testsrc2=s=24x48:d=0.04" -frames:v 1 tall.png
+for bg in 'red[x];[x]null' 'black:s=8x8' "red'" 'notacolour' 'red@2' ''; do
+    out=$(show --background "$bg" --hold 0.2 --duration 0.2 a.png b.png -o bg.mp4 2>&1)
+    check_eq "--background '$bg': refused by name, nothing written" "$?:$out:$(ls | grep -c '^bg\.mp4$' || true)" \
+        "1:$me: --background must be a colour (a name such as black, 0xRRGGBB[AA] or #RRGGBB[AA], with @ALPHA if wanted), not '$bg':0"
+done
+# a colour of any of FFmpeg's spellings renders; the letterbox beside the
+# tall still is it (0x336699 is RGB 51 102 153, through 4:2:0 and back)
+for bg in 0x336699 '#336699' 'red@0.5' AliceBlue; do
+    rm -f bg.mkv
+    show --background "$bg" --codec ffv1 --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null
+    check_eq "--background '$bg': rendered, 5 + 5 + 5 frames" "$?:$("$FFPROBE" -v error -count_frames \
+        -show_entries stream=nb_read_frames -of csv=p=0 bg.mkv 2>&1)" "0:15"
+done
+rm -f bg.mkv
+show --background 0x336699 --codec ffv1 --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null
+corner=$(ff -i bg.mkv -vf "select=eq(n\,14),crop=2:2:0:0" -frames:v 1 -f rawvideo -pix_fmt rgb24 - | od -An -v -tu1 | tr -s ' \n' ' ')
+check "--background 0x336699: the letterbox is that colour (RGB of its corner: $corner)" \
+    awk -v c="$corner" 'BEGIN { n = split(c, v, " "); if (n != 12) exit 1
+        for (i = 1; i <= n; i++) { w = i % 3 == 1 ? 51 : i % 3 == 2 ? 102 : 153; if (v[i] - w > 4 || w - v[i] > 4) exit 1 } }'
