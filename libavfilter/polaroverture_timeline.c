@@ -20,6 +20,8 @@
  */
 
 #include <inttypes.h>
+#include <stdarg.h>
+#include <stdio.h>
 
 #include "libavutil/avutil.h"
 #include "libavutil/log.h"
@@ -114,11 +116,29 @@ AVRational ff_polaroverture_progress_step(int64_t us, AVRational tb)
 void ff_polaroverture_input_init(POInput *in, AVFilterLink *link,
                                  const char *name)
 {
+    const int number = name[0] >= '0' && name[0] <= '9';
+
     *in = (POInput){
-        .link     = link,
-        .name     = name,
-        .last_pts = AV_NOPTS_VALUE,
+        .link         = link,
+        .name         = name,
+        .refuse_level = AV_LOG_ERROR,
+        .last_pts     = AV_NOPTS_VALUE,
     };
+    snprintf(in->noun, sizeof(in->noun), number ? "Input %s" : "The %s input",
+             name);
+}
+
+/** Refuse a frame: why (after the input's noun) logged and kept. */
+static av_printf_format(3, 4)
+int refuse_frame(AVFilterContext *ctx, POInput *in, const char *fmt, ...)
+{
+    va_list vl;
+
+    va_start(vl, fmt);
+    vsnprintf(in->error, sizeof(in->error), fmt, vl);
+    va_end(vl);
+    av_log(ctx, in->refuse_level, "%s%s\n", in->noun, in->error);
+    return AVERROR(EINVAL);
 }
 
 int64_t ff_polaroverture_input_step(const POInput *in, AVRational tb)
@@ -138,34 +158,53 @@ static double seconds(AVRational tb, int64_t ts)
     return ts * av_q2d(tb);
 }
 
+/** Refuse a frame whose timestamp in_pts moves to pts on the output. */
+static int out_of_range(AVFilterContext *ctx, POInput *in, int64_t in_pts,
+                        int64_t pts)
+{
+    AVRational tb = ctx->outputs[0]->time_base;
+
+    return refuse_frame(ctx, in, "'s timestamp %"PRId64" (in %d/%d) goes to "
+                        "%g s on the output, after its timestamps went back "
+                        "by %g s, beyond the limit of %g s", in_pts,
+                        in->link->time_base.num, in->link->time_base.den,
+                        seconds(tb, pts), seconds(tb, in->shift),
+                        seconds(tb, PO_MAX_TICKS));
+}
+
 /**
  * Timestamp discontinuities: a frame that goes back (or repeats a
  * timestamp) is moved, with all that follow, to come one frame after the
  * previous one: the output's timestamps must increase. A jump forward keeps
- * its timestamps and is logged.
+ * its timestamps and is logged. Timestamps, steps and last_pts stay within
+ * PO_MAX_TICKS, and so the shift within twice that: no sum here overflows.
  */
-static void follow_on(AVFilterContext *ctx, POInput *in, AVFrame *f,
-                      const char *jump_note, int64_t *jump)
+static int follow_on(AVFilterContext *ctx, POInput *in, AVFrame *f,
+                     int64_t in_pts, const char *jump_note, int64_t *jump)
 {
     AVRational tb = ctx->outputs[0]->time_base;
     int64_t last = in->last_pts, step, gap;
 
     *jump = 0;
+    if (FFABS(f->pts + in->shift) > PO_MAX_TICKS)
+        return out_of_range(ctx, in, in_pts, f->pts + in->shift);
     f->pts += in->shift;
     if (last != AV_NOPTS_VALUE) {
         step = ff_polaroverture_input_step(in, tb);
         gap  = f->pts - last;
         if (gap <= 0) {
-            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps go back by "
+            if (last + step > PO_MAX_TICKS)
+                return out_of_range(ctx, in, in_pts, last + step);
+            av_log(ctx, AV_LOG_WARNING, "%s's timestamps go back by "
                    "%.3f s at %.3f s; its frames are moved on to follow the "
-                   "previous one\n", in->name, seconds(tb, step - gap),
+                   "previous one\n", in->noun, seconds(tb, step - gap),
                    seconds(tb, last));
             in->shift += last + step - f->pts;
             f->pts = last + step;
-        } else if (gap > step * JUMP_MIN_FRAMES &&
+        } else if ((gap - 1) / JUMP_MIN_FRAMES >= step && /* gap > 10 steps */
                    seconds(tb, gap) > JUMP_MIN_SECONDS) {
-            av_log(ctx, AV_LOG_WARNING, "The %s input's timestamps jump "
-                   "forward by %.3f s at %.3f s%s\n", in->name,
+            av_log(ctx, AV_LOG_WARNING, "%s's timestamps jump "
+                   "forward by %.3f s at %.3f s%s\n", in->noun,
                    seconds(tb, gap - step), seconds(tb, last), jump_note);
             *jump = gap - step;
         } else {
@@ -174,6 +213,7 @@ static void follow_on(AVFilterContext *ctx, POInput *in, AVFrame *f,
     }
     in->last_pts = f->pts;
     in->last_duration = PO_DURATION(f);
+    return 0;
 }
 
 int ff_polaroverture_input_take(AVFilterContext *ctx, POInput *in, AVFrame *f,
@@ -182,38 +222,32 @@ int ff_polaroverture_input_take(AVFilterContext *ctx, POInput *in, AVFrame *f,
     AVFilterLink *outlink = ctx->outputs[0];
     int64_t in_pts;
 
-    if (f->pts == AV_NOPTS_VALUE) {
-        av_log(ctx, AV_LOG_ERROR,
-               "The %s input has a frame without timestamp\n", in->name);
-        return AVERROR(EINVAL);
-    }
-    if (f->width != outlink->w || f->height != outlink->h) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input changed size from %dx%d to "
-               "%dx%d mid-stream; insert a scale filter to keep it constant\n",
-               in->name, outlink->w, outlink->h, f->width, f->height);
-        return AVERROR(EINVAL);
-    }
+    if (f->pts == AV_NOPTS_VALUE)
+        return refuse_frame(ctx, in, " has a frame without timestamp");
+    if (f->width != outlink->w || f->height != outlink->h)
+        return refuse_frame(ctx, in, " changed size from %dx%d to %dx%d "
+                            "mid-stream; insert a scale filter to keep it "
+                            "constant", outlink->w, outlink->h, f->width,
+                            f->height);
     /* the masks and kernels are laid out for the configured format */
-    if (f->format != outlink->format) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input changed pixel format from %s "
-               "to %s mid-stream; convert it before this filter "
-               "(scale,format=%s) to keep it constant\n",
-               in->name, av_get_pix_fmt_name(outlink->format),
-               av_get_pix_fmt_name(f->format),
-               av_get_pix_fmt_name(outlink->format));
-        return AVERROR(EINVAL);
-    }
+    if (f->format != outlink->format)
+        return refuse_frame(ctx, in, " changed pixel format from %s to %s "
+                            "mid-stream; convert it before this filter "
+                            "(scale,format=%s) to keep it constant",
+                            av_get_pix_fmt_name(outlink->format),
+                            av_get_pix_fmt_name(f->format),
+                            av_get_pix_fmt_name(outlink->format));
     in_pts = f->pts;
     f->pts = av_rescale_q(f->pts, in->link->time_base, outlink->time_base);
     PO_DURATION(f) = av_rescale_q(PO_DURATION(f), in->link->time_base,
                                   outlink->time_base);
-    if (f->pts < -PO_MAX_TICKS || f->pts > PO_MAX_TICKS) {
-        av_log(ctx, AV_LOG_ERROR, "The %s input has a timestamp "
-               "(%"PRId64" in %d/%d) too large for the output time base\n",
-               in->name, in_pts, in->link->time_base.num,
-               in->link->time_base.den);
-        return AVERROR(EINVAL);
-    }
-    follow_on(ctx, in, f, jump_note, jump);
-    return 0;
+    /* a duration that does not fit (av_rescale_q() gives INT64_MIN) is
+     * none: the step comes from the rate */
+    if (PO_DURATION(f) < 0 || PO_DURATION(f) > PO_MAX_TICKS)
+        PO_DURATION(f) = 0;
+    if (f->pts < -PO_MAX_TICKS || f->pts > PO_MAX_TICKS)
+        return refuse_frame(ctx, in, " has a timestamp (%"PRId64" in %d/%d) "
+                            "too large for the output time base", in_pts,
+                            in->link->time_base.num, in->link->time_base.den);
+    return follow_on(ctx, in, f, in_pts, jump_note, jump);
 }

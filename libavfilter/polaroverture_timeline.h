@@ -72,7 +72,10 @@
 /** The timestamps of one input as they are taken. */
 typedef struct POInput {
     AVFilterLink *link;
-    const char *name;           ///< in messages: "main", "input 1", ...
+    const char *name;           ///< "main", "second", or an input's number
+    char noun[24];              ///< in messages: "The main input", "Input 1"
+    int refuse_level;           ///< the log level of a refused frame
+    char error[160];            ///< why the last refused frame was, after noun
     int64_t last_pts;           ///< output time base, AV_NOPTS_VALUE at first
     int64_t last_duration;
     int64_t last_gap;           ///< from the frame before, when it went on
@@ -112,7 +115,8 @@ int64_t ff_polaroverture_input_step(const POInput *in, AVRational tb);
 
 /**
  * Take a frame of an input: it must have a timestamp and the output's
- * size and format (else a clear error); its timestamps go to the output's
+ * size and format (else a clear error, logged at refuse_level and kept in
+ * error, and AVERROR(EINVAL)); its timestamps go to the output's
  * time base, a backward jump is moved on and a forward one logged.
  * @param jump_note added to the message of a forward jump
  * @param jump      the forward jump, beyond the frame's step, or 0
