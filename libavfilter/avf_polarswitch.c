@@ -80,6 +80,7 @@ typedef struct PSInput {
      */
     AVFrame *frame;
     int64_t offset;             ///< from its times to the output's
+    int refused;                ///< its last frame could not be shown
     int ended;                  ///< its video has ended and is drained
     int status;                 ///< with this status
     int64_t status_pts;
@@ -119,6 +120,12 @@ typedef struct PolarSwitchContext {
     int incoming;               ///< the input a transition goes to, or -1
     int64_t start;              ///< the transition's, AV_NOPTS_VALUE: the
                                 ///< next frame of the shown input starts it
+    /**
+     * the takes commands asked for, applied before the next step: a command
+     * queued by time runs inside ff_inlink_consume_frame(), in the middle of
+     * a step; -1 none; a cut first, then a switch
+     */
+    int cut_to, switch_to;
     /**
      * the shown input takes over the timeline at its next frame: after a
      * cut (HANDOVER_CUT, the audio cuts there too) or a transition
@@ -255,7 +262,6 @@ static int config_video(AVFilterLink *outlink)
         ff_polaroverture_frame_rate(links, s->nb_inputs);
     for (int i = 0; i < s->nb_inputs; i++) {
         ff_polaroverture_input_init(&s->in[i].v, links[i], s->in[i].name);
-        s->in[i].v.name = s->in[i].name;
     }
     ret = ff_polaroverture_render_config(ctx, &s->render, outlink->w,
                                          outlink->h, outlink->format);
@@ -336,6 +342,7 @@ static av_cold int init(AVFilterContext *ctx)
     }
     s->shown = s->map;
     s->incoming = -1;
+    s->cut_to = s->switch_to = -1;
     s->start = AV_NOPTS_VALUE;
     s->last_out = AV_NOPTS_VALUE;
     s->a_next = AV_NOPTS_VALUE;
@@ -421,8 +428,32 @@ static int64_t duration_of(PolarSwitchContext *s, int i, const AVFrame *frame)
 }
 
 /**
+ * Whether input i's frame, rebased onto the output's timeline, stays within
+ * the timeline unit's range, and its offset within twice that: no sum of
+ * them overflows. Else it is refused, as the timeline unit refuses one.
+ */
+static int offset_in_range(AVFilterContext *ctx, int i, const AVFrame *frame)
+{
+    PolarSwitchContext *s = ctx->priv;
+    POInput *v = &s->in[i].v;
+    int64_t offset = s->in[i].offset;
+
+    if (FFABS(offset) <= 2 * PO_MAX_TICKS &&
+        FFABS(frame->pts + offset) <= PO_MAX_TICKS)
+        return 1;
+    snprintf(v->error, sizeof(v->error), ": its frame at %g s goes to %g s "
+             "on the output, beyond the limit of %g s", seconds(s, frame->pts),
+             (frame->pts + (double)offset) * av_q2d(s->tb),
+             seconds(s, PO_MAX_TICKS));
+    av_log(ctx, v->refuse_level, "%s%s\n", v->noun, v->error);
+    return 0;
+}
+
+/**
  * Take the next video frame of input i into its frame slot, the one before
- * dropped; its status once it has ended.
+ * dropped; its status once it has ended. A frame that cannot be shown (no
+ * timestamp, another size) ends the output if the input is shown; else it
+ * is dropped, and the input cannot be switched to until a frame can.
  * @return 1 if taken, 0 if there is none, or an error
  */
 static int take_video(AVFilterContext *ctx, int i)
@@ -431,18 +462,35 @@ static int take_video(AVFilterContext *ctx, int i)
     PSInput *in = &s->in[i];
     AVFrame *frame;
     int64_t jump, pts;
-    int ret = ff_inlink_consume_frame(in->v.link, &frame);
+    int ret;
 
-    if (ret <= 0) {
-        if (!ret && !in->status &&
-            ff_inlink_acknowledge_status(in->v.link, &in->status, &pts))
-            in->status_pts = av_rescale_q(pts, in->v.link->time_base, s->tb);
-        return ret;
-    }
-    if ((ret = ff_polaroverture_input_take(ctx, &in->v, frame, "", &jump)) < 0) {
+    for (;;) {
+        if ((ret = ff_inlink_consume_frame(in->v.link, &frame)) <= 0) {
+            if (!ret && !in->status &&
+                ff_inlink_acknowledge_status(in->v.link, &in->status, &pts))
+                in->status_pts = av_rescale_q(pts, in->v.link->time_base, s->tb);
+            return ret;
+        }
+        in->v.refuse_level = i == s->shown ? AV_LOG_ERROR :
+                             in->refused   ? AV_LOG_DEBUG : AV_LOG_WARNING;
+        ret = ff_polaroverture_input_take(ctx, &in->v, frame, "", &jump);
+        if (ret >= 0 && !offset_in_range(ctx, i, frame))
+            ret = AVERROR(EINVAL);
+        if (ret >= 0)
+            break;
         av_frame_free(&frame);
-        return ret;
+        if (i == s->shown || ret != AVERROR(EINVAL))
+            return ret;
+        if (!in->refused)
+            av_log(ctx, AV_LOG_WARNING, "Input %d is not shown: its frames "
+                   "are dropped, and a switch to it refused, until one can "
+                   "be shown\n", i);
+        in->refused = 1;
     }
+    if (in->refused)
+        av_log(ctx, AV_LOG_WARNING, "Input %d: its frames can be shown "
+               "again\n", i);
+    in->refused = 0;
     frame->pts += in->offset;
     av_frame_free(&in->frame);
     in->frame = frame;
@@ -453,6 +501,21 @@ static int take_video(AVFilterContext *ctx, int i)
 static int input_ended(const PolarSwitchContext *s, int i)
 {
     return s->in[i].status && !ff_inlink_queued_frames(s->in[i].v.link);
+}
+
+/** Whether input k cannot be taken to now, and why. */
+static int cannot_take(const PolarSwitchContext *s, int k, char *why,
+                       size_t size)
+{
+    if (input_ended(s, k))
+        snprintf(why, size, "input %d has ended", k);
+    else if (s->in[k].refused)
+        snprintf(why, size, "input %d%s", k, s->in[k].v.error);
+    else if (!s->in[k].frame && !ff_inlink_queued_frames(s->in[k].v.link))
+        snprintf(why, size, "input %d has no frame yet", k);
+    else
+        return 0;
+    return 1;
 }
 
 /** Move input i's times on the output's timeline by delta, its audio too. */
@@ -522,6 +585,15 @@ static int output(AVFilterContext *ctx, AVFrame *frame, int64_t pts,
     if (s->a_next == AV_NOPTS_VALUE && s->audio)
         s->a_next = av_rescale_q(pts, s->tb,
                                  (AVRational){ 1, s->sample_rate });
+    /* ffmpeg starts its inputs at 0; a filter graph that it rebuilt
+     * mid-stream starts later, and this instance knows nothing of the mix
+     * its predecessor ran */
+    if (s->last_out == AV_NOPTS_VALUE && seconds(s, pts) >= 1)
+        av_log(ctx, AV_LOG_WARNING, "The output starts at %.3f s, showing "
+               "input %d. If ffmpeg reconfigured the filter graph because an "
+               "input changed size or format, the mix starts over here: keep "
+               "the inputs constant with -reinit_filter 0 and scale, fps and "
+               "format filters on each input\n", seconds(s, pts), s->shown);
     frame->pts = pts;
     PO_DURATION(frame) = duration;
     s->last_out = pts;
@@ -713,6 +785,39 @@ static int step_held(AVFilterContext *ctx)
 }
 
 /**
+ * Apply the takes the commands asked for since the last step: the one
+ * place where they change what is shown. One that can no longer be made
+ * (its input ended meanwhile) is dropped.
+ */
+static void apply_takes(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+    int cut = s->cut_to, to = s->switch_to;
+    char why[256];
+
+    s->cut_to = s->switch_to = -1;
+    if (cut >= 0 && cannot_take(s, cut, why, sizeof(why))) {
+        av_log(ctx, AV_LOG_WARNING, "The cut to input %d is dropped: %s\n",
+               cut, why);
+    } else if (cut >= 0) {
+        s->incoming = -1;
+        s->start    = AV_NOPTS_VALUE;
+        s->shown    = cut;
+        s->handover = HANDOVER_CUT;
+        s->waiting  = !!s->in[cut].frame;
+    }
+    if (to < 0 || to == s->shown || s->incoming >= 0)
+        return;
+    if (cannot_take(s, to, why, sizeof(why))) {
+        av_log(ctx, AV_LOG_WARNING, "The switch to input %d is dropped: "
+               "%s\n", to, why);
+        return;
+    }
+    s->incoming = to;
+    s->start    = AV_NOPTS_VALUE;
+}
+
+/**
  * Move the video on by a frame of the shown input, the outgoing one in a
  * transition.
  * @return 1 if it moved, 0 if it waits for input, or an error
@@ -720,10 +825,12 @@ static int step_held(AVFilterContext *ctx)
 static int step_video(AVFilterContext *ctx)
 {
     PolarSwitchContext *s = ctx->priv;
-    PSInput *shown = &s->in[s->shown];
+    PSInput *shown;
     const AVFrame *frame;
     int ret;
 
+    apply_takes(ctx);
+    shown = &s->in[s->shown];
     if (!s->waiting) {
         if ((ret = take_video(ctx, s->shown)) < 0)
             return ret;
@@ -1177,11 +1284,27 @@ static int refuse(AVFilterContext *ctx, char *res, int res_len,
     return AVERROR(EINVAL);
 }
 
+/** The input shown once the takes asked for are applied. */
+static int next_shown(const PolarSwitchContext *s)
+{
+    return s->cut_to >= 0 ? s->cut_to : s->shown;
+}
+
+/** The input a transition goes to once they are, or -1. */
+static int next_incoming(const PolarSwitchContext *s)
+{
+    if (s->switch_to >= 0)
+        return s->switch_to;
+    return s->cut_to >= 0 ? -1 : s->incoming;
+}
+
 static int switch_command(AVFilterContext *ctx, const char *cmd,
                           const char *args, char *res, int res_len)
 {
     PolarSwitchContext *s = ctx->priv;
-    char why[160], *end = NULL;
+    const int cut = !strcmp(cmd, "cut");
+    const int from = next_shown(s), to = next_incoming(s);
+    char why[256], *end = NULL;
     long k = args ? strtol(args, &end, 10) : -1;
 
     if (!args || end == args || (*end && !av_isspace(*end)) || k < 0 ||
@@ -1190,40 +1313,31 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
                  s->nb_inputs - 1);
         return refuse(ctx, res, res_len, cmd, args, why);
     }
-    if (s->incoming >= 0 && strcmp(cmd, "cut")) {
-        if (s->start == AV_NOPTS_VALUE)
+    if (to >= 0 && !cut) {
+        if (s->switch_to >= 0 || s->start == AV_NOPTS_VALUE)
             snprintf(why, sizeof(why), "a transition from input %d to %d "
-                     "starts at the next frame", s->shown, s->incoming);
+                     "starts at the next frame", from, to);
         else
             snprintf(why, sizeof(why), "a transition from input %d to %d "
-                     "runs until %.3f s", s->shown, s->incoming,
+                     "runs until %.3f s", from, to,
                      seconds(s, s->start + s->duration_pts));
         return refuse(ctx, res, res_len, cmd, args, why);
     }
-    if (k == s->shown) {
+    if (k == from) {
         snprintf(why, sizeof(why), "input %ld is already shown", k);
         return refuse(ctx, res, res_len, cmd, args, why);
     }
-    if (input_ended(s, k)) {
-        snprintf(why, sizeof(why), "input %ld has ended", k);
+    if (cannot_take(s, k, why, sizeof(why)))
         return refuse(ctx, res, res_len, cmd, args, why);
-    }
-    if (!s->in[k].frame && !ff_inlink_queued_frames(s->in[k].v.link)) {
-        snprintf(why, sizeof(why), "input %ld has no frame yet", k);
-        return refuse(ctx, res, res_len, cmd, args, why);
-    }
 
-    if (!strcmp(cmd, "cut")) {
-        s->incoming = -1;
-        s->start    = AV_NOPTS_VALUE;
-        s->shown    = k;
-        s->handover = HANDOVER_CUT;
-        s->waiting  = !!s->in[k].frame;
-        ff_filter_set_ready(ctx, 100);
-        return 0;
+    /* only asked for here: the next step takes it (apply_takes()) */
+    if (cut) {
+        s->cut_to    = k;
+        s->switch_to = -1;
+    } else {
+        s->switch_to = k;
     }
-    s->incoming = k;
-    s->start    = AV_NOPTS_VALUE;
+    ff_filter_set_ready(ctx, 100);
     return 0;
 }
 

@@ -8,6 +8,8 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "libavfilter/avfilter.h"
 #include "libavfilter/buffersink.h"
@@ -123,8 +125,9 @@ static int make_graph(Graph *g, const char *filter, const char *args,
     return 0;
 }
 
-/* push frame pts of value v into source i */
-static int push(Graph *g, int i, int64_t pts, int v)
+/* add frame pts of value v to source i, with av_buffersrc_add_frame_flags()'s
+ * flags */
+static int add(Graph *g, int i, int64_t pts, int v, int flags)
 {
     AVFrame *f = av_frame_alloc();
     int ret;
@@ -142,10 +145,16 @@ static int push(Graph *g, int i, int64_t pts, int v)
     if ((ret = av_frame_get_buffer(f, 0)) >= 0) {
         for (int y = 0; y < 32; y++)
             memset(f->data[0] + y * f->linesize[0], v, 32);
-        ret = av_buffersrc_add_frame_flags(g->src[i], f, AV_BUFFERSRC_FLAG_PUSH);
+        ret = av_buffersrc_add_frame_flags(g->src[i], f, flags);
     }
     av_frame_free(&f);
     return ret;
+}
+
+/* push frame pts of value v into source i: the graph runs for it */
+static int push(Graph *g, int i, int64_t pts, int v)
+{
+    return add(g, i, pts, v, AV_BUFFERSRC_FLAG_PUSH);
 }
 
 /* the output frames there are now, the graph run for what is ready:
@@ -330,6 +339,212 @@ static void polarswitch_live(void)
     free_graph(&g);
 }
 
+/* Run fn in a child process: a crash fails its checks, not the program. */
+static void isolated(void (*fn)(void), const char *what)
+{
+    char line[160];
+    pid_t pid;
+    int status;
+
+    fflush(stdout);
+    if ((pid = fork()) < 0) {
+        check(0, what);
+        return;
+    }
+    if (!pid) {
+        fn();
+        fflush(stdout);
+        _exit(failures ? 1 : 0);
+    }
+    if (waitpid(pid, &status, 0) != pid || WIFSIGNALED(status)) {
+        snprintf(line, sizeof(line), "%s: ends by itself (got signal %d)", what,
+                 WIFSIGNALED(status) ? WTERMSIG(status) : -1);
+        check(0, line);
+    } else if (WEXITSTATUS(status)) {
+        failures++;
+    }
+}
+
+/* A cut queued by time (as ffmpeg's "C" key and sendcmd queue them) runs
+ * inside ff_inlink_consume_frame(): here while the outgoing frame of a
+ * switch is being paired with the incoming input's */
+static void polarswitch_queued_cut_pairing(void)
+{
+    Graph g;
+    int64_t pts[16];
+    int value[16], n, ok = 1;
+    char res[256] = "";
+
+    if (make_graph(&g, "polarswitch", "duration=0.4:transition=fade", 2, -1) < 0) {
+        check(0, "polarswitch queued cut: graph");
+        return;
+    }
+    push(&g, 1, 0, 200);
+    push(&g, 0, 0, 10);
+    ok &= drain(&g, pts, 16, value) == 1;
+    ok &= avfilter_graph_send_command(g.graph, "f", "switch", "1", res, sizeof(res), 0) >= 0;
+    push(&g, 0, 1, 10);
+    push(&g, 0, 2, 10);
+    n = drain(&g, pts, 16, value);
+    ok &= n >= 1 && pts[n - 1] == 1;
+    /* outgoing frame 2 waits for input 1's frame 2, whose arrival runs the cut */
+    ok &= avfilter_graph_queue_command(g.graph, "f", "cut", "1", 0, 0.07) >= 0;
+    push(&g, 1, 2, 200);
+    n = drain(&g, pts, 16, value);
+    ok &= n == 1 && pts[0] == 2 && value[0] > 10 && value[0] < 200;
+    push(&g, 1, 3, 200);
+    push(&g, 0, 3, 10);
+    push(&g, 1, 4, 200);
+    n = drain(&g, pts, 16, value);
+    ok &= n == 2 && pts[0] == 3 && value[0] == 200 && pts[1] == 4 && value[1] == 200;
+    check(ok, "polarswitch: a cut queued to run while a switch pairs its frame: that frame "
+          "is the transition's, then input 1 is shown");
+    free_graph(&g);
+}
+
+/* A cut queued to run while input 2 has a queued frame and none taken yet */
+static void polarswitch_queued_cut_first_frame(void)
+{
+    Graph g;
+    int64_t pts[16];
+    int value[16], n, ok = 1;
+
+    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.4", 3, -1) < 0) {
+        check(0, "polarswitch queued cut: graph");
+        return;
+    }
+    push(&g, 0, 0, 10);
+    ok &= drain(&g, pts, 16, value) == 1;
+    ok &= avfilter_graph_queue_command(g.graph, "f", "cut", "2", 0, 0.03) >= 0;
+    /* queued without running the graph: input 0's frame is taken first */
+    ok &= add(&g, 2, 1, 250, 0) >= 0 && add(&g, 0, 1, 10, 0) >= 0;
+    n = drain(&g, pts, 16, value);
+    ok &= n == 1 && pts[0] == 1 && value[0] == 10;
+    push(&g, 2, 2, 250);
+    push(&g, 0, 2, 10);
+    n = drain(&g, pts, 16, value);
+    ok &= n == 1 && pts[0] == 2 && value[0] == 250;
+    check(ok, "polarswitch: a cut queued to run while the input it goes to has only a queued "
+          "frame: the frame in hand goes out, then that input is shown");
+    free_graph(&g);
+}
+
+/* A frame that cannot be shown, on an input that is not: that input's frame
+ * is dropped, a switch to it refused with the reason, and the show goes on
+ * (it ended the mix with EINVAL) */
+static void polarswitch_bad_frame_off_air(void)
+{
+    Graph g;
+    int64_t pts[16];
+    int value[16], ok = 1;
+    char res[256] = "";
+    AVFrame *f = av_frame_alloc();
+
+    if (!f || make_graph(&g, "polarswitch", "inputs=3:duration=0.2", 3, -1) < 0) {
+        check(0, "polarswitch bad frame: graph");
+        av_frame_free(&f);
+        return;
+    }
+    push(&g, 1, 0, 100);
+    push(&g, 2, 0, 250);
+    push(&g, 0, 0, 10);
+    ok &= drain(&g, pts, 16, value) == 1;
+    /* input 1: a frame without timestamp; input 2: one of another size */
+    push(&g, 1, AV_NOPTS_VALUE, 100);
+    f->format = AV_PIX_FMT_GRAY8;
+    f->width = 64;
+    f->height = 32;
+    f->pts = 1;
+    ok &= av_frame_get_buffer(f, 0) >= 0 &&
+          av_buffersrc_add_frame_flags(g.src[2], f, AV_BUFFERSRC_FLAG_PUSH) >= 0;
+    for (int k = 1; k < 4; k++) {
+        push(&g, 0, k, 10);
+        ok &= drain(&g, pts, 16, value) == 1 && pts[0] == k && value[0] == 10;
+    }
+    check(ok, "polarswitch: a frame without timestamp on input 1 and one of another size on "
+          "input 2, neither shown: input 0 goes on");
+    check(avfilter_graph_send_command(g.graph, "f", "switch", "1", res, sizeof(res), 0) < 0 &&
+          !strcmp(res, "input 1 has a frame without timestamp"),
+          "polarswitch: a switch to input 1 is refused, with the reason");
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "2", res, sizeof(res), 0) < 0 &&
+          !strcmp(res, "input 2 changed size from 32x32 to 64x32 mid-stream; insert a scale "
+                  "filter to keep it constant"),
+          "polarswitch: a cut to input 2 is refused, with the reason");
+    /* input 1 sends a frame that can be shown: it can be switched to */
+    push(&g, 1, 4, 100);
+    push(&g, 0, 4, 10);
+    drain(&g, pts, 16, value);
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "1", res, sizeof(res), 0) >= 0,
+          "polarswitch: once input 1 sends a frame that can be shown, a cut to it is taken");
+    push(&g, 1, 5, 100);
+    check(drain(&g, pts, 16, value) >= 1 && value[0] == 100,
+          "polarswitch: input 1 is shown after the cut");
+    av_frame_free(&f);
+    free_graph(&g);
+}
+
+/* Shape commands (and polarswitch's takes) queued at every frame of a run
+ * with a transition, each running inside a step: every frame comes out,
+ * once, in order */
+static void queued_commands_each_frame(const char *filter, const char *args)
+{
+    static const char *const shape[][2] = {
+        { "curve", "rose3" }, { "softness", "0.3" }, { "x0", "5" }, { "spin", "1" },
+        { "curve", "circle" }, { "invert", "1" }, { "reach", "0.5" }, { "easing", "in" },
+    };
+    static const char *const takes[][2] = {
+        { "switch", "1" }, { "cut", "0" }, { "switch", "1" }, { "cut", "0" },
+    };
+    const int polarswitch = !strcmp(filter, "polarswitch");
+    AVFrame *frame = av_frame_alloc();
+    char what[160];
+    int64_t last = -1;
+    int n = 0, ok = !!frame;
+    Graph g;
+
+    if (!frame || make_graph(&g, filter, args, 2, -1) < 0) {
+        check(0, "queued commands: graph");
+        av_frame_free(&frame);
+        return;
+    }
+    for (int k = 1; k < 12; k++) {
+        ok &= avfilter_graph_queue_command(g.graph, "f", shape[k % 8][0], shape[k % 8][1],
+                                           0, k * 0.04) >= 0;
+        if (polarswitch && k % 3 == 1)
+            ok &= avfilter_graph_queue_command(g.graph, "f", takes[k / 3][0], takes[k / 3][1],
+                                               0, k * 0.04 + 0.01) >= 0;
+    }
+    /* the second input's frame first (its arrival runs the commands while
+     * the main one waits for it), then the main one */
+    for (int k = 0; k < 12; k++) {
+        push(&g, 1, k, 200);
+        push(&g, 0, k, 10);
+    }
+    av_buffersrc_close(g.src[0], 12, AV_BUFFERSRC_FLAG_PUSH);
+    av_buffersrc_close(g.src[1], 12, AV_BUFFERSRC_FLAG_PUSH);
+    while (ok && av_buffersink_get_frame(g.sink, frame) >= 0) {
+        ok &= frame->pts > last;
+        last = frame->pts;
+        n++;
+        av_frame_unref(frame);
+    }
+    snprintf(what, sizeof(what), "%s=%s: commands queued at each frame: 12 frames in "
+             "order (got %d)", filter, args, n);
+    check(ok && n == 12, what);
+    av_frame_free(&frame);
+    free_graph(&g);
+}
+
+static void queued_polarswitch(void)
+{
+    queued_commands_each_frame("polarswitch", "duration=0.12");
+}
+
+static void queued_polaroverture(void)
+{
+    queued_commands_each_frame("polaroverture", "offset=0.1:duration=0.2:align=pts");
+}
+
 /* The input numbered fail ends in an error: the output ends with it, after
  * every frame (as xfade forwards an input's status) */
 static void input_error(const char *filter, const char *args, int fail)
@@ -461,6 +676,11 @@ int main(void)
     polaroverture_late_second();
     polaroverture_writable();
     polarswitch_live();
+    isolated(polarswitch_queued_cut_pairing, "polarswitch: a queued cut while a switch pairs");
+    isolated(polarswitch_queued_cut_first_frame, "polarswitch: a queued cut to a first frame");
+    isolated(polarswitch_bad_frame_off_air, "polarswitch: a bad frame off air");
+    isolated(queued_polarswitch, "polarswitch: commands queued at each frame");
+    isolated(queued_polaroverture, "polaroverture: commands queued at each frame");
     /* the transition from 0.2 s to 0.36 s, then the second fails at its end */
     input_error("polaroverture", "offset=0.2:duration=0.16", 1);
     /* the main input fails during the transition (its last frame is held) */
