@@ -47,17 +47,46 @@ for bg in 'red[x];[x]null' 'black:s=8x8' "red'" 'notacolour' 'red@2' ''; do
     check_eq "--background '$bg': refused by name, nothing written" "$?:$out:$(ls | grep -c '^bg\.mp4$' || true)" \
         "1:$me: --background must be a colour (a name such as black, 0xRRGGBB[AA] or #RRGGBB[AA], with @ALPHA if wanted), not '$bg':0"
 done
-# a colour of any of FFmpeg's spellings renders; the letterbox beside the
-# tall still is it (0x336699 is RGB 51 102 153, through 4:2:0 and back)
-for bg in 0x336699 '#336699' 'red@0.5' AliceBlue; do
-    rm -f bg.mkv
-    show --background "$bg" --codec ffv1 --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null
-    check_eq "--background '$bg': rendered, 5 + 5 + 5 frames" "$?:$("$FFPROBE" -v error -count_frames \
-        -show_entries stream=nb_read_frames -of csv=p=0 bg.mkv 2>&1)" "0:15"
+# any of FFmpeg's spellings of a colour is taken, and goes into the graph
+for bg in '#336699' 'red@0.5' AliceBlue; do
+    cmd=$(show --dry-run --background "$bg" --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null)
+    check_eq "--background '$bg': taken, the letterbox's colour source is it" \
+        "$?:$(echo "$cmd" | grep -o "color=c=[^:]*:" | sort -u)" "0:color=c=$bg:"
 done
-rm -f bg.mkv
+# rendered, the letterbox beside the tall still is it (0x336699 is RGB 51
+# 102 153, through 4:2:0 and back)
 show --background 0x336699 --codec ffv1 --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null
+check_eq "--background 0x336699: rendered, 5 + 5 + 5 frames" "$?:$("$FFPROBE" -v error -count_frames \
+    -show_entries stream=nb_read_frames -of csv=p=0 bg.mkv 2>&1)" "0:15"
 corner=$(ff -i bg.mkv -vf "select=eq(n\,14),crop=2:2:0:0" -frames:v 1 -f rawvideo -pix_fmt rgb24 - | od -An -v -tu1 | tr -s ' \n' ' ')
 check "--background 0x336699: the letterbox is that colour (RGB of its corner: $corner)" \
     awk -v c="$corner" 'BEGIN { n = split(c, v, " "); if (n != 12) exit 1
         for (i = 1; i <= n; i++) { w = i % 3 == 1 ? 51 : i % 3 == 2 ? 102 : 153; if (v[i] - w > 4 || w - v[i] > 4) exit 1 } }'
+
+# --- inputs that are not regular files (a FIFO blocked the probe for ever)
+# and absurd times (--duration 1e300 became 2147483647 frames): refused
+# before anything is probed
+mkfifo in.fifo
+mkdir -p dir.png
+for f in in.fifo:FIFO dir.png:directory /dev/null:device; do
+    out=$(show --hold 0.2 --duration 0.2 a.png "${f%:*}" -o notfile.mp4 2>&1)
+    check_eq "an input that is a ${f#*:}: refused by name" "$?:$out" \
+        "1:$me: '${f%:*}' is a ${f#*:}: an input must be a regular file"
+done
+# (an ffmpeg the script before this left blocked opening the FIFO sees it
+# opened and closed: its end; opened read-write, the open does not block)
+sh -c 'exec 3<> in.fifo'
+for o in "--duration 1e300" "--hold 1e300" "--duration 3600.1" "--hold inf" "--duration nan"; do
+    out=$(show $o a.png b.png -o absurd.mp4 2>&1)
+    rc=$?
+    set -- $o
+    check_eq "$o: refused, with the range" "$rc:$out" \
+        "1:$me: $1 must be a number > 0 and at most 3600 (seconds), not '$2'"
+done
+for f in 1001 99999999999999999999 00; do
+    out=$(show --fps $f a.png b.png -o absurd.mp4 2>&1)
+    check_eq "--fps $f: refused, with the range" "$?:$out" "1:$me: --fps must be a whole number from 1 to 1000, not '$f'"
+done
+cmd=$(show --dry-run --hold 3600 --duration 3600 --fps 1000 a.png b.png -o long.mp4 2>&1)
+check "--hold 3600 --duration 3600 --fps 1000, the most: a still of 7.2 million frames, a transition of 3.6 million" \
+    sh -c 'echo "$0" | grep -q "loop=loop=7199999:size=1" && echo "$0" | grep -q "duration=3600.000000"' "$cmd"
