@@ -202,34 +202,35 @@ static int query_formats(const AVFilterContext *ctx,
     static const int sample_fmts[] = { AV_SAMPLE_FMT_FLTP, AV_SAMPLE_FMT_S16,
                                        -1 };
     const PolarSwitchContext *s = ctx->priv;
-    AVFilterFormatsConfig *vout = PO_CFG_OUT(ctx, cfg_out, 0);
-    AVFilterFormats *pix_fmts = NULL, *fmts, *rates;
-    AVFilterChannelLayouts *layouts;
+    AVFilterFormatsConfig *vout = PO_CFG_OUT(ctx, cfg_out, 0), *aout;
+    AVFilterFormats *pix_fmts = NULL;
     int ret;
 
-    /* one list for every pad of a kind: what they negotiate is common */
+    /* one list for every pad of a kind: what they negotiate is common; each
+     * is referenced by an output as it is made, which frees it if that
+     * fails, and the output's reference frees it otherwise */
     if ((ret = ff_polaroverture_render_formats(&pix_fmts)) < 0 ||
         (ret = ff_formats_ref(pix_fmts, &vout->formats)) < 0)
         return ret;
     for (int i = 0; i < s->nb_inputs; i++) {
         int v = s->audio ? 2 * i : i;
-        if ((ret = ff_formats_ref(pix_fmts, &PO_CFG_IN(ctx, cfg_in, v)->formats)) < 0)
+        if ((ret = ff_formats_ref(vout->formats, &PO_CFG_IN(ctx, cfg_in, v)->formats)) < 0)
             return ret;
     }
     if (!s->audio)
         return 0;
-    fmts    = ff_make_format_list(sample_fmts);
-    rates   = ff_all_samplerates();
-    layouts = ff_all_channel_layouts();
-    if (!fmts || !rates || !layouts)
-        return AVERROR(ENOMEM);
-    for (int i = 0; i <= s->nb_inputs; i++) {
-        AVFilterFormatsConfig *cfg = i < s->nb_inputs ?
-                                     PO_CFG_IN(ctx, cfg_in, 2 * i + 1) :
-                                     PO_CFG_OUT(ctx, cfg_out, 1);
-        if ((ret = ff_formats_ref(fmts, &cfg->formats)) < 0 ||
-            (ret = ff_formats_ref(rates, &cfg->samplerates)) < 0 ||
-            (ret = ff_channel_layouts_ref(layouts, &cfg->channel_layouts)) < 0)
+    aout = PO_CFG_OUT(ctx, cfg_out, 1);
+    if ((ret = ff_formats_ref(ff_make_format_list(sample_fmts), &aout->formats)) < 0 ||
+        (ret = ff_formats_ref(ff_all_samplerates(), &aout->samplerates)) < 0 ||
+        (ret = ff_channel_layouts_ref(ff_all_channel_layouts(),
+                                      &aout->channel_layouts)) < 0)
+        return ret;
+    for (int i = 0; i < s->nb_inputs; i++) {
+        AVFilterFormatsConfig *cfg = PO_CFG_IN(ctx, cfg_in, 2 * i + 1);
+        if ((ret = ff_formats_ref(aout->formats, &cfg->formats)) < 0 ||
+            (ret = ff_formats_ref(aout->samplerates, &cfg->samplerates)) < 0 ||
+            (ret = ff_channel_layouts_ref(aout->channel_layouts,
+                                          &cfg->channel_layouts)) < 0)
             return ret;
     }
     return 0;
@@ -272,6 +273,18 @@ static int config_video(AVFilterLink *outlink)
                                   &s->duration_pts);
 }
 
+static void free_audio(PolarSwitchContext *s)
+{
+    av_freep(&s->raw);
+    av_freep(&s->zeros);
+    av_freep(&s->mix[0]);
+    av_freep(&s->mix[1]);
+    for (int i = 0; i < s->nb_inputs; i++) {
+        av_audio_fifo_free(s->in[i].fifo);
+        s->in[i].fifo = NULL;
+    }
+}
+
 static int config_audio(AVFilterLink *outlink)
 {
     AVFilterContext *ctx = outlink->src;
@@ -286,6 +299,9 @@ static int config_audio(AVFilterLink *outlink)
     }
     outlink->time_base = (AVRational){ 1, s->sample_rate };
     s->sample_fmt = outlink->format;
+    /* a graph configured again (ffmpeg reinitialises filters) keeps none of
+     * the previous buffers */
+    free_audio(s);
     s->raw   = av_malloc_array((size_t)s->channels * AUDIO_CHUNK, sizeof(float));
     s->zeros = av_calloc((size_t)s->channels * AUDIO_CHUNK, sizeof(float));
     for (int i = 0; i < 2; i++)
@@ -355,15 +371,9 @@ static av_cold void uninit(AVFilterContext *ctx)
     PolarSwitchContext *s = ctx->priv;
 
     ff_polaroverture_render_uninit(&s->render);
-    av_freep(&s->raw);
-    av_freep(&s->zeros);
-    av_freep(&s->mix[0]);
-    av_freep(&s->mix[1]);
-    for (int i = 0; i < s->nb_inputs; i++) {
+    free_audio(s);
+    for (int i = 0; i < s->nb_inputs; i++)
         av_frame_free(&s->in[i].frame);
-        av_audio_fifo_free(s->in[i].fifo);
-        s->in[i].fifo = NULL;
-    }
 }
 
 /* ---- the video ---- */

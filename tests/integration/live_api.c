@@ -6,6 +6,7 @@
  * Built in FFmpeg's tree as a tool: tools/live_api.
  */
 
+#include <malloc.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -70,6 +71,59 @@ static const PO_FILTER failing_audio = {
     FILTER_INPUTS(failing_audio_pads),
     FILTER_OUTPUTS(failing_audio_pads),
 };
+
+/* Allocation failures, injected: live_api.sh links with -Wl,--wrap for
+ * these, so that libavfilter's calls into libavutil come here. The
+ * alloc_fail_at-th call fails (0: none does). */
+static int alloc_fail_at, alloc_calls;
+
+static int alloc_fails(void)
+{
+    return alloc_fail_at && ++alloc_calls == alloc_fail_at;
+}
+
+void *__real_av_malloc(size_t size);
+void *__real_av_mallocz(size_t size);
+void *__real_av_realloc(void *ptr, size_t size);
+void *__real_av_malloc_array(size_t nmemb, size_t size);
+void *__real_av_realloc_array(void *ptr, size_t nmemb, size_t size);
+void *__real_av_calloc(size_t nmemb, size_t size);
+void *__wrap_av_malloc(size_t size);
+void *__wrap_av_mallocz(size_t size);
+void *__wrap_av_realloc(void *ptr, size_t size);
+void *__wrap_av_malloc_array(size_t nmemb, size_t size);
+void *__wrap_av_realloc_array(void *ptr, size_t nmemb, size_t size);
+void *__wrap_av_calloc(size_t nmemb, size_t size);
+
+void *__wrap_av_malloc(size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_malloc(size);
+}
+
+void *__wrap_av_mallocz(size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_mallocz(size);
+}
+
+void *__wrap_av_realloc(void *ptr, size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_realloc(ptr, size);
+}
+
+void *__wrap_av_malloc_array(size_t nmemb, size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_malloc_array(nmemb, size);
+}
+
+void *__wrap_av_realloc_array(void *ptr, size_t nmemb, size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_realloc_array(ptr, nmemb, size);
+}
+
+void *__wrap_av_calloc(size_t nmemb, size_t size)
+{
+    return alloc_fails() ? NULL : __real_av_calloc(nmemb, size);
+}
 
 #if LIBAVFILTER_VERSION_MAJOR >= 11
 #define PUBLIC_FILTER(f) (&(f).p)
@@ -594,16 +648,16 @@ static int drain_to_status(AVFilterContext *sink, int *n)
     return ret;
 }
 
-/* polarswitch with audio: video input 0 (fail_audio 0) or audio input 1
- * (fail_audio 1) fails at its end; the audio output ends with the error
- * too, as the video output does for a video input */
-static void polarswitch_audio_error(int fail_audio)
+/* An unconfigured polarswitch audio=1 graph of two inputs (pads v0 a0 v1
+ * a1, 32x32 gray at 25 fps, mono at 8 kHz) into two sinks; pad fail (if
+ * not -1) through the failing filter of its type. NULL if it cannot be
+ * made. */
+static AVFilterGraph *audio_switch_graph(AVFilterContext **src, AVFilterContext **sink, int fail)
 {
     AVFilterGraph *graph = avfilter_graph_alloc();
-    AVFilterContext *src[4] = { NULL }, *sink[2] = { NULL }, *f = NULL, *failed = NULL;
-    const int fail = fail_audio ? 3 : 0;    /* pads v0 a0 v1 a1 */
-    char what[160], name[16];
-    int ok = !!graph, nv = 0, na = 0, vret, aret;
+    AVFilterContext *f = NULL, *failed = NULL;
+    char name[16];
+    int ok = !!graph;
 
     for (int i = 0; ok && i < 4; i++) {
         snprintf(name, sizeof(name), "%s%d", i & 1 ? "a" : "v", i / 2);
@@ -618,15 +672,67 @@ static void polarswitch_audio_error(int fail_audio)
          avfilter_graph_create_filter(&sink[0], avfilter_get_by_name("buffersink"), "v",
                                       NULL, NULL, graph) >= 0 &&
          avfilter_graph_create_filter(&sink[1], avfilter_get_by_name("abuffersink"), "a",
-                                      NULL, NULL, graph) >= 0 &&
-         avfilter_graph_create_filter(&failed, fail_audio ? PUBLIC_FILTER(failing_audio) :
-                                      PUBLIC_FILTER(failing), "failing", NULL, NULL, graph) >= 0;
+                                      NULL, NULL, graph) >= 0;
+    if (ok && fail >= 0)
+        ok = avfilter_graph_create_filter(&failed, fail & 1 ? PUBLIC_FILTER(failing_audio) :
+                                          PUBLIC_FILTER(failing), "failing", NULL, NULL, graph) >= 0;
     for (int i = 0; ok && i < 4; i++)
         ok = i == fail ? avfilter_link(src[i], 0, failed, 0) >= 0 &&
                          avfilter_link(failed, 0, f, i) >= 0
                        : avfilter_link(src[i], 0, f, i) >= 0;
-    ok = ok && avfilter_link(f, 0, sink[0], 0) >= 0 && avfilter_link(f, 1, sink[1], 0) >= 0 &&
-         avfilter_graph_config(graph, NULL) >= 0;
+    ok = ok && avfilter_link(f, 0, sink[0], 0) >= 0 && avfilter_link(f, 1, sink[1], 0) >= 0;
+    if (!ok)
+        avfilter_graph_free(&graph);
+    return graph;
+}
+
+/* The configuration of a polarswitch audio=1 graph with each of its
+ * allocations failing in turn: it fails with ENOMEM, and the graph freed
+ * leaves no memory behind (malloc's bytes in use as before). */
+static void polarswitch_config_failures(void)
+{
+    AVFilterContext *src[4], *sink[2];
+    AVFilterGraph *graph = audio_switch_graph(src, sink, -1);
+    char what[160];
+    int ok = graph && avfilter_graph_config(graph, NULL) >= 0, n, ret = 0, leaks = 0;
+
+    avfilter_graph_free(&graph);
+    for (n = 1; ok && n < 2000; n++) {
+        size_t before = mallinfo2().uordblks;
+
+        if (!(graph = audio_switch_graph(src, sink, -1))) {
+            ok = 0;
+            break;
+        }
+        alloc_calls = 0;
+        alloc_fail_at = n;
+        ret = avfilter_graph_config(graph, NULL);
+        alloc_fail_at = 0;
+        avfilter_graph_free(&graph);
+        if (ret >= 0)
+            break;
+        ok &= ret == AVERROR(ENOMEM);
+        if (mallinfo2().uordblks != before && leaks++ < 5)
+            printf("# allocation %d failing: %zu bytes left\n", n,
+                   mallinfo2().uordblks - before);
+    }
+    snprintf(what, sizeof(what), "polarswitch audio=1: each of the %d allocations of its "
+             "configuration failing in turn: ENOMEM, nothing left (%d leaked)", n - 1, leaks);
+    check(ok && ret >= 0 && n > 1 && !leaks, what);
+}
+
+/* polarswitch with audio: video input 0 (fail_audio 0) or audio input 1
+ * (fail_audio 1) fails at its end; the audio output ends with the error
+ * too, as the video output does for a video input */
+static void polarswitch_audio_error(int fail_audio)
+{
+    AVFilterContext *src[4] = { NULL }, *sink[2] = { NULL };
+    const int fail = fail_audio ? 3 : 0;    /* pads v0 a0 v1 a1 */
+    AVFilterGraph *graph = audio_switch_graph(src, sink, fail);
+    char what[160];
+    int ok = !!graph, nv = 0, na = 0, vret, aret;
+
+    ok = ok && avfilter_graph_config(graph, NULL) >= 0;
     /* 10 frames of each input, then the end */
     for (int k = 0; ok && k < 10; k++) {
         for (int i = 0; ok && i < 4; i++) {
@@ -670,9 +776,14 @@ static void polarswitch_audio_error(int fail_audio)
     avfilter_graph_free(&graph);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     av_log_set_level(AV_LOG_QUIET);
+    /* one test alone, by its name (to run it under a debugger) */
+    if (argc > 1 && !strcmp(argv[1], "polarswitch_config_failures")) {
+        polarswitch_config_failures();
+        return failures ? 1 : 0;
+    }
     polaroverture_late_second();
     polaroverture_writable();
     polarswitch_live();
@@ -690,5 +801,6 @@ int main(void)
     input_error("polarswitch", "duration=0.2", 0);
     polarswitch_audio_error(0);
     polarswitch_audio_error(1);
+    polarswitch_config_failures();
     return failures ? 1 : 0;
 }
