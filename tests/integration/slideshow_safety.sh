@@ -90,3 +90,85 @@ done
 cmd=$(show --dry-run --hold 3600 --duration 3600 --fps 1000 a.png b.png -o long.mp4 2>&1)
 check "--hold 3600 --duration 3600 --fps 1000, the most: a still of 7.2 million frames, a transition of 3.6 million" \
     sh -c 'echo "$0" | grep -q "loop=loop=7199999:size=1" && echo "$0" | grep -q "duration=3600.000000"' "$cmd"
+
+# --- stopped at any stage, by SIGTERM or by SIGINT (Ctrl-C), the show ends
+# at once, with every process it started, however deep, and its temporary
+# files: a probe, a piece or the curve check went on (11 minutes, once).
+# fake/ffmpeg and fake/ffprobe are the real ones, but for the one run whose
+# arguments hold $HANG_AT: it writes its pid to $WORK/hung, then sits
+# through SIGTERM and SIGINT, as an ffmpeg opening a FIFO or in an endless
+# computation does
+mkdir -p fake
+for prog in ffmpeg ffprobe; do
+    cat > fake/$prog <<FAKE
+#!/bin/sh
+if [ -n "\${HANG_AT:-}" ]; then
+    case " \$* " in
+        *"\$HANG_AT"*) trap '' TERM INT; echo \$\$ >> "$WORK/hung"; exec sleep 120 ;;
+    esac
+fi
+exec "$(dirname "$FFMPEG")/$prog" "\$@"
+FAKE
+    chmod +x fake/$prog
+done
+ff -filter_complex "testsrc=s=64x48:r=25:d=1[v];sine=d=1[a]" -map "[v]" -map "[a]" -c:v mpeg4 -c:a aac clip.mkv
+# tree PID: PID's descendants, however deep
+tree() {
+    ps -A -o pid= -o ppid= | awk -v top="$1" '{ parent[$1] = $2 }
+        END { for (p in parent) { q = p; for (d = 0; d < 100 && q != top && (q in parent); d++) q = parent[q]
+                                   if (q == top && p != top) print p } }'
+}
+# running PID...: those of them that run (a zombie has ended)
+running() {
+    for p; do
+        case $(ps -o stat= -p "$p" 2>/dev/null) in ''|Z*) ;; *) printf '%s ' "$p" ;; esac
+    done
+}
+# stop_at NAME SIGNAL PATTERN ARGS...: the show of ARGS, sent SIGNAL once the
+# ffmpeg or ffprobe whose arguments hold PATTERN runs; it must end within
+# 10 s with the status 128 + SIGNAL, no process it started left running,
+# none with its --tmpdir in its arguments, its --tmpdir empty, no output
+stop_at() {
+    name=$1 sig=$2 pattern=$3
+    shift 3
+    t=$WORK/tmp-$name
+    mkdir -p "$t"
+    : > hung
+    # (an asynchronous command of a script ignores SIGINT, unless reset)
+    HANG_AT=$pattern env --default-signal=INT sh "$slideshow" --ffmpeg "$WORK/fake/ffmpeg" --tmpdir "$t" \
+        "$@" -o "stop-$name.mkv" 2> "stop-$name.log" &
+    pid=$!
+    i=0
+    while [ ! -s hung ] && [ $i -lt 300 ] && [ -n "$(running $pid)" ]; do sleep 0.1; i=$((i + 1)); done
+    hung=$(cat hung)
+    started=$(tree $pid)
+    kill -$sig $pid
+    i=0
+    while [ -n "$(running $pid)" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+    if [ -n "$(running $pid)" ]; then
+        rc="still running after 10 s"
+        kill -KILL $pid
+        wait $pid
+    else
+        wait $pid
+        rc=$?
+    fi
+    left=$(running $(printf '%s\n' $started $hung | sort -u))
+    by_tmp=$(pgrep -f "$t/" | tr '\n' ' ')
+    case $sig in TERM) want=143 ;; INT) want=130 ;; esac
+    check_eq "SIG$sig during the $name ($pattern): status $want, no process left, no temporary file, no output" \
+        "${hung:+hung}:$rc:$left:$by_tmp:$(ls -A "$t"):$(ls -A | grep -c "stop-$name\.mkv" || true)" "hung:$want::::0"
+    # what the script before this left
+    [ -z "$left$by_tmp" ] || kill -KILL $left $by_tmp 2>/dev/null
+}
+if env --default-signal=INT true 2>/dev/null; then
+    set -- --hold 0.2 --duration 0.2 --codec ffv1
+    stop_at curve-check TERM "polaroverture=duration=0.08" "$@" a.png b.png
+    stop_at probe INT "stream=codec_type" "$@" a.png b.png
+    stop_at piece TERM "trim=start_frame" --jobs 1 "$@" a.png b.png
+    stop_at audio-pass INT "aformat=sample_rates" "$@" a.png clip.mkv
+    stop_at one-graph TERM "polaroverture=curve=" --one-graph "$@" a.png b.png
+    stop_at joiner INT "-f concat" "$@" a.png b.png
+else
+    ok "stopped at any stage # SKIP: no env --default-signal to give the show a SIGINT"
+fi
