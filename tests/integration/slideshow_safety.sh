@@ -172,3 +172,29 @@ if env --default-signal=INT true 2>/dev/null; then
 else
     ok "stopped at any stage # SKIP: no env --default-signal to give the show a SIGINT"
 fi
+
+# --- the output's directory full (a 256 KB tmpfs, where mounting one is
+# allowed), --tmpdir not: the output's directory is named, not --tmpdir
+# (before: "no space left in --tmpdir /tmp (78913072 KB free)")
+mkdir -p fullout space
+if mount -t tmpfs -o size=256k tmpfs fullout 2>/dev/null; then
+    trap 'umount "$WORK/fullout" 2>/dev/null' EXIT
+    ff -filter_complex "testsrc2=s=640x360:d=0.04" -frames:v 1 big1.png
+    ff -filter_complex "mandelbrot=s=640x360" -frames:v 1 big2.png
+    for mode in pieces one-graph; do
+        case $mode in
+            pieces) opt= what="joining the pieces failed" ;;
+            one-graph) opt=--one-graph what="rendering the show failed" ;;
+        esac
+        out=$(show $opt --tmpdir "$WORK/space" --codec ffv1 --hold 0.2 --duration 0.2 big1.png big2.png \
+              -o fullout/show.mkv 2>&1)
+        rc=$?
+        check_eq "a full output directory ($mode): said so, not --tmpdir; nothing left in either" \
+            "$rc:$(echo "$out" | tail -n 1 | sed 's/([0-9]* KB free)/(N KB free)/'):$(ls -A fullout)$(ls -A space)" \
+            "1:$me: $what: no space left in the directory of -o fullout/show.mkv (N KB free):"
+    done
+    umount fullout
+    trap - EXIT
+else
+    ok "a full output directory # SKIP: cannot mount a tmpfs here"
+fi
