@@ -36,12 +36,14 @@
 #include "libavutil/audio_fifo.h"
 #include "libavutil/avassert.h"
 #include "libavutil/avstring.h"
+#include "libavutil/bprint.h"
 #include "libavutil/channel_layout.h"
 #include "libavutil/common.h"
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
 #include "libavutil/opt.h"
 #include "libavutil/samplefmt.h"
+#include "libavutil/time.h"
 
 #include "audio.h"
 #include "avfilter.h"
@@ -70,6 +72,8 @@
 #define CLOCK_APART_US 1000000
 #define MAX_EVENTS 32
 #define MAX_CHANNELS 64
+/* an input is alive in the status while its last frame came this recently */
+#define ALIVE_US 1000000
 
 typedef struct PSInput {
     POInput v;                  ///< the video's timestamps
@@ -81,6 +85,7 @@ typedef struct PSInput {
     AVFrame *frame;
     int64_t offset;             ///< from its times to the output's
     int refused;                ///< its last frame could not be shown
+    int64_t arrival;            ///< av_gettime_relative() of its last frame
     int ended;                  ///< its video has ended and is drained
     int status;                 ///< with this status
     int64_t status_pts;
@@ -126,6 +131,9 @@ typedef struct PolarSwitchContext {
      * a step; -1 none; a cut first, then a switch
      */
     int cut_to, switch_to;
+    int preview;                ///< the input a take without one goes to
+    double progress;            ///< of the last output frame, 0 outside a
+                                ///< transition
     /**
      * the shown input takes over the timeline at its next frame: after a
      * cut (HANDOVER_CUT, the audio cuts there too) or a transition
@@ -359,6 +367,7 @@ static av_cold int init(AVFilterContext *ctx)
     s->shown = s->map;
     s->incoming = -1;
     s->cut_to = s->switch_to = -1;
+    s->preview = (s->map + 1) % s->nb_inputs;
     s->start = AV_NOPTS_VALUE;
     s->last_out = AV_NOPTS_VALUE;
     s->a_next = AV_NOPTS_VALUE;
@@ -501,6 +510,7 @@ static int take_video(AVFilterContext *ctx, int i)
         av_log(ctx, AV_LOG_WARNING, "Input %d: its frames can be shown "
                "again\n", i);
     in->refused = 0;
+    in->arrival = av_gettime_relative();
     frame->pts += in->offset;
     av_frame_free(&in->frame);
     in->frame = frame;
@@ -586,11 +596,45 @@ static void add_event(AVFilterContext *ctx, int64_t pts, int64_t len_us,
     };
 }
 
+/** Whether a transition runs: its start is known. */
+static int in_transition(const PolarSwitchContext *s)
+{
+    return s->incoming >= 0 && s->start != AV_NOPTS_VALUE;
+}
+
+/**
+ * The tally of an output frame at its pts, in its metadata: what is on the
+ * programme, the preview, and the transition with its progress.
+ */
+static int set_tally(PolarSwitchContext *s, AVFrame *frame)
+{
+    char value[32];
+    int ret;
+
+    s->progress = in_transition(s) ?
+        av_clipd((frame->pts - s->start) * av_q2d(s->progress_step), 0, 1) : 0;
+    snprintf(value, sizeof(value), "%d", s->shown);
+    if ((ret = av_dict_set(&frame->metadata, "lavfi.polarswitch.program", value, 0)) < 0)
+        return ret;
+    snprintf(value, sizeof(value), "%d", s->preview);
+    if ((ret = av_dict_set(&frame->metadata, "lavfi.polarswitch.preview", value, 0)) < 0)
+        return ret;
+    if (in_transition(s))
+        snprintf(value, sizeof(value), "%d>%d", s->shown, s->incoming);
+    else
+        snprintf(value, sizeof(value), "none");
+    if ((ret = av_dict_set(&frame->metadata, "lavfi.polarswitch.transition", value, 0)) < 0)
+        return ret;
+    snprintf(value, sizeof(value), "%.6f", s->progress);
+    return av_dict_set(&frame->metadata, "lavfi.polarswitch.progress", value, 0);
+}
+
 /** Send frame (owned) stamped pts as the next output frame. */
 static int output(AVFilterContext *ctx, AVFrame *frame, int64_t pts,
                   int64_t duration)
 {
     PolarSwitchContext *s = ctx->priv;
+    int ret;
 
     if (s->a_next == AV_NOPTS_VALUE && s->audio)
         s->a_next = av_rescale_q(pts, s->tb,
@@ -608,6 +652,10 @@ static int output(AVFilterContext *ctx, AVFrame *frame, int64_t pts,
     PO_DURATION(frame) = duration;
     s->last_out = pts;
     s->out_end = pts + FFMAX(duration, 1);
+    if ((ret = set_tally(s, frame)) < 0) {
+        av_frame_free(&frame);
+        return ret;
+    }
     return ff_filter_frame(ctx->outputs[0], frame);
 }
 
@@ -1308,13 +1356,12 @@ static int next_incoming(const PolarSwitchContext *s)
     return s->cut_to >= 0 ? -1 : s->incoming;
 }
 
-static int switch_command(AVFilterContext *ctx, const char *cmd,
-                          const char *args, char *res, int res_len)
+/** An input's number in a command's argument, or a refusal. */
+static int parse_input(AVFilterContext *ctx, const char *cmd, const char *args,
+                       char *res, int res_len)
 {
-    PolarSwitchContext *s = ctx->priv;
-    const int cut = !strcmp(cmd, "cut");
-    const int from = next_shown(s), to = next_incoming(s);
-    char why[256], *end = NULL;
+    const PolarSwitchContext *s = ctx->priv;
+    char why[64], *end = NULL;
     long k = args ? strtol(args, &end, 10) : -1;
 
     if (!args || end == args || (*end && !av_isspace(*end)) || k < 0 ||
@@ -1323,6 +1370,106 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
                  s->nb_inputs - 1);
         return refuse(ctx, res, res_len, cmd, args, why);
     }
+    return k;
+}
+
+static int preview_command(AVFilterContext *ctx, const char *cmd,
+                           const char *args, char *res, int res_len)
+{
+    PolarSwitchContext *s = ctx->priv;
+    int k = parse_input(ctx, cmd, args, res, res_len);
+
+    if (k < 0)
+        return k;
+    s->preview = k;
+    return 0;
+}
+
+/** A JSON number of seconds with millisecond precision, or null. */
+static void json_seconds(AVBPrint *bp, const char *key, int known, double t)
+{
+    if (known)
+        av_bprintf(bp, "\"%s\":%.3f", key, t);
+    else
+        av_bprintf(bp, "\"%s\":null", key);
+}
+
+/**
+ * The status, one line of JSON (doc/polarswitch.texi has its schema):
+ * the programme, the preview, the transition, and each input's state.
+ */
+static int status_command(AVFilterContext *ctx, char *res, int res_len)
+{
+    PolarSwitchContext *s = ctx->priv;
+    const int64_t now = av_gettime_relative();
+    const int to = next_incoming(s);
+    AVBPrint bp;
+    int ret = 0;
+
+    av_bprint_init(&bp, 0, AV_BPRINT_SIZE_UNLIMITED);
+    av_bprintf(&bp, "{\"program\":%d,\"preview\":%d,\"transition\":",
+               next_shown(s), s->preview);
+    if (to < 0) {
+        av_bprintf(&bp, "null");
+    } else {
+        const int started = s->switch_to < 0 && s->start != AV_NOPTS_VALUE;
+        av_bprintf(&bp, "{\"from\":%d,\"to\":%d,\"p\":%.3f,", next_shown(s), to,
+                   started ? s->progress : 0);
+        json_seconds(&bp, "start", started, started ? seconds(s, s->start) : 0);
+        av_bprintf(&bp, ",");
+        json_seconds(&bp, "end", started, started ?
+                     seconds(s, s->start + s->duration_pts) : 0);
+        av_bprintf(&bp, "}");
+    }
+    av_bprintf(&bp, ",\"inputs\":[");
+    for (int i = 0; i < s->nb_inputs; i++) {
+        const PSInput *in = &s->in[i];
+        const AVFilterLink *link = in->v.link;
+        const AVRational rate = ff_filter_link((AVFilterLink *)link)->frame_rate;
+        const int seen = in->arrival > 0, ended = input_ended(s, i);
+
+        av_bprintf(&bp, "%s{\"alive\":%s,", i ? "," : "",
+                   seen && !ended && now - in->arrival <= ALIVE_US ? "true" : "false");
+        json_seconds(&bp, "age", seen, (now - in->arrival) / 1e6);
+        av_bprintf(&bp, ",\"ended\":%s,\"width\":%d,\"height\":%d,\"rate\":",
+                   ended ? "true" : "false", in->frame ? in->frame->width : link->w,
+                   in->frame ? in->frame->height : link->h);
+        if (rate.num > 0 && rate.den > 0)
+            av_bprintf(&bp, "%.3f", av_q2d(rate));
+        else
+            av_bprintf(&bp, "null");
+        av_bprintf(&bp, ",\"audio\":%s}", s->audio && !in->a_ended ? "true" : "false");
+    }
+    av_bprintf(&bp, "]}");
+    if (!av_bprint_is_complete(&bp)) {
+        ret = AVERROR(ENOMEM);
+    } else if (!res || bp.len >= (unsigned)res_len) {
+        char why[96];
+        snprintf(why, sizeof(why), "the status takes %u bytes, the reply has "
+                 "room for %d", bp.len + 1, res ? res_len : 0);
+        ret = refuse(ctx, res, res_len, "status", NULL, why);
+        ret = AVERROR(ENOSPC);
+    } else {
+        memcpy(res, bp.str, bp.len + 1);
+    }
+    av_bprint_finalize(&bp, NULL);
+    return ret;
+}
+
+static int switch_command(AVFilterContext *ctx, const char *cmd,
+                          const char *args, char *res, int res_len)
+{
+    PolarSwitchContext *s = ctx->priv;
+    const int cut = !strcmp(cmd, "cut");
+    const int from = next_shown(s), to = next_incoming(s);
+    char why[256];
+    int k;
+
+    /* without an input, as on a mixer: to the preview */
+    if (!args || !*args)
+        k = s->preview;
+    else if ((k = parse_input(ctx, cmd, args, res, res_len)) < 0)
+        return k;
     if (to >= 0 && !cut) {
         if (s->switch_to >= 0 || s->start == AV_NOPTS_VALUE)
             snprintf(why, sizeof(why), "a transition from input %d to %d "
@@ -1334,12 +1481,15 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
         return refuse(ctx, res, res_len, cmd, args, why);
     }
     if (k == from) {
-        snprintf(why, sizeof(why), "input %ld is already shown", k);
+        snprintf(why, sizeof(why), "input %d is already shown", k);
         return refuse(ctx, res, res_len, cmd, args, why);
     }
     if (cannot_take(s, k, why, sizeof(why)))
         return refuse(ctx, res, res_len, cmd, args, why);
 
+    /* the programme taken from goes to the preview, as on a mixer */
+    if (k == s->preview)
+        s->preview = from;
     /* only asked for here: the next step takes it (apply_takes()) */
     if (cut) {
         s->cut_to    = k;
@@ -1358,7 +1508,12 @@ static int process_command(AVFilterContext *ctx, const char *cmd,
 
     if (!strcmp(cmd, "switch") || !strcmp(cmd, "cut"))
         return switch_command(ctx, cmd, args, res, res_len);
-    return ff_polaroverture_render_command(ctx, &s->render, "switch, cut, ",
+    if (!strcmp(cmd, "preview"))
+        return preview_command(ctx, cmd, args, res, res_len);
+    if (!strcmp(cmd, "status"))
+        return status_command(ctx, res, res_len);
+    return ff_polaroverture_render_command(ctx, &s->render,
+                                           "switch, cut, preview, status, ",
                                            cmd, args, res, res_len, flags);
 }
 

@@ -17,6 +17,7 @@
 #include "libavfilter/buffersrc.h"
 #include "libavfilter/filters.h"
 #include "libavfilter/polaroverture_compat.h"
+#include "libavutil/dict.h"
 #include "libavutil/frame.h"
 #include "libavutil/mem.h"
 #include "libavutil/opt.h"
@@ -28,6 +29,14 @@ static void check(int ok, const char *what)
 {
     printf("%s - %s\n", ok ? "ok" : "not ok", what);
     failures += !ok;
+}
+
+/* check that got is want, printing both if not */
+static void check_str(const char *got, const char *want, const char *what)
+{
+    check(!strcmp(got, want), what);
+    if (strcmp(got, want))
+        printf("#   got:  %s\n#   want: %s\n", got, want);
 }
 
 /* A pass-through filter whose input, when it ends, fails: its output ends
@@ -599,6 +608,115 @@ static void queued_polaroverture(void)
     queued_commands_each_frame("polaroverture", "offset=0.1:duration=0.2:align=pts");
 }
 
+/* The status reply with each "age" number replaced by A (it is wall-clock
+ * time) */
+static void status_masked(Graph *g, char *out, int size)
+{
+    char res[1024] = "", *o = out;
+
+    if (avfilter_graph_send_command(g->graph, "f", "status", NULL, res, sizeof(res), 0) < 0) {
+        snprintf(out, size, "(refused: %s)", res);
+        return;
+    }
+    for (const char *r = res; *r && o - out < size - 2; ) {
+        if (!strncmp(r, "\"age\":", 6) && r[6] != 'n') {
+            o += snprintf(o, size - (o - out), "\"age\":A");
+            for (r += 6; (*r >= '0' && *r <= '9') || *r == '.'; r++)
+                ;
+        } else {
+            *o++ = *r++;
+        }
+    }
+    *o = 0;
+}
+
+/* the tally of a frame: program, preview, transition, progress */
+static void tally_of(const AVFrame *f, char *out, int size)
+{
+    const char *key[] = { "program", "preview", "transition", "progress" };
+    int len = 0;
+
+    out[0] = 0;
+    for (int i = 0; i < 4; i++) {
+        char name[64];
+        const AVDictionaryEntry *e;
+        snprintf(name, sizeof(name), "lavfi.polarswitch.%s", key[i]);
+        e = av_dict_get(f->metadata, name, NULL, 0);
+        len += snprintf(out + len, size - len, "%s%s", i ? " " : "", e ? e->value : "-");
+    }
+}
+
+/* The operator's side: preview, takes without an input, the status reply,
+ * and the tally each frame carries */
+static void polarswitch_operator(void)
+{
+    Graph g;
+    char got[1024], tally[8][96], res[256] = "";
+    AVFrame *f = av_frame_alloc();
+    int n = 0, ok;
+
+    if (!f || make_graph(&g, "polarswitch", "inputs=3:duration=0.08:transition=fade", 3, -1) < 0) {
+        check(0, "polarswitch operator: graph");
+        av_frame_free(&f);
+        return;
+    }
+    status_masked(&g, got, sizeof(got));
+    check_str(got, "{\"program\":0,\"preview\":1,\"transition\":null,\"inputs\":["
+              "{\"alive\":false,\"age\":null,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false},"
+              "{\"alive\":false,\"age\":null,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false},"
+              "{\"alive\":false,\"age\":null,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false}]}",
+              "polarswitch status before any frame: programme 0, preview 1, nothing alive");
+    push(&g, 1, 0, 100);
+    push(&g, 2, 0, 250);
+    push(&g, 0, 0, 10);
+    ok = avfilter_graph_send_command(g.graph, "f", "preview", "2", res, sizeof(res), 0) >= 0 &&
+         avfilter_graph_send_command(g.graph, "f", "preview", "3", res, sizeof(res), 0) < 0 &&
+         !strcmp(res, "expected an input from 0 to 2");
+    check(ok, "polarswitch: preview 2 taken, preview 3 of 3 inputs refused, naming the inputs");
+    /* a switch without an input goes to the preview, which becomes 0 */
+    check(avfilter_graph_send_command(g.graph, "f", "switch", NULL, res, sizeof(res), 0) >= 0,
+          "polarswitch: switch without an input taken");
+    status_masked(&g, got, sizeof(got));
+    check_str(got, "{\"program\":0,\"preview\":0,\"transition\":{\"from\":0,\"to\":2,\"p\":0.000,"
+              "\"start\":null,\"end\":null},\"inputs\":["
+              "{\"alive\":true,\"age\":A,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false},"
+              "{\"alive\":true,\"age\":A,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false},"
+              "{\"alive\":true,\"age\":A,\"ended\":false,\"width\":32,\"height\":32,\"rate\":25.000,\"audio\":false}]}",
+              "polarswitch status after switch: a transition from 0 to the preview 2 at the next frame, "
+              "0 the preview now, every input alive");
+    for (int k = 1; k < 5; k++) {
+        push(&g, 2, k, 250);
+        push(&g, 0, k, 10);
+        if (k == 2) {
+            status_masked(&g, got, sizeof(got));
+            check(strstr(got, "\"transition\":{\"from\":0,\"to\":2,\"p\":0.500,\"start\":0.040,"
+                          "\"end\":0.120}") != NULL,
+                  "polarswitch status during the transition: its progress, start and end");
+        }
+    }
+    while (n < 8 && av_buffersink_get_frame(g.sink, f) >= 0) {
+        tally_of(f, tally[n++], sizeof(tally[0]));
+        av_frame_unref(f);
+    }
+    snprintf(got, sizeof(got), "%d: %s | %s | %s | %s | %s", n, tally[0], n > 1 ? tally[1] : "",
+             n > 2 ? tally[2] : "", n > 3 ? tally[3] : "", n > 4 ? tally[4] : "");
+    check_str(got, "5: 0 1 none 0.000000 | 0 0 0>2 0.000000 | 0 0 0>2 0.500000 | 2 0 none 0.000000 | "
+              "2 0 none 0.000000", "polarswitch: each frame's tally (program, preview, transition, progress)");
+    /* a cut without an input: to the preview (0); 2 becomes the preview */
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "", res, sizeof(res), 0) >= 0,
+          "polarswitch: cut without an input taken");
+    push(&g, 0, 5, 10);
+    n = 0;
+    while (av_buffersink_get_frame(g.sink, f) >= 0) {
+        tally_of(f, tally[0], sizeof(tally[0]));
+        n++;
+        av_frame_unref(f);
+    }
+    check_str(tally[0], "0 2 none 0.000000", "polarswitch: after the cut to the preview, 0 on air, 2 the preview");
+    av_frame_free(&f);
+    free_graph(&g);
+}
+
 /* The input numbered fail ends in an error: the output ends with it, after
  * every frame (as xfade forwards an input's status) */
 static void input_error(const char *filter, const char *args, int fail)
@@ -792,6 +910,7 @@ int main(int argc, char **argv)
     isolated(polarswitch_bad_frame_off_air, "polarswitch: a bad frame off air");
     isolated(queued_polarswitch, "polarswitch: commands queued at each frame");
     isolated(queued_polaroverture, "polaroverture: commands queued at each frame");
+    isolated(polarswitch_operator, "polarswitch: the operator's commands and tally");
     /* the transition from 0.2 s to 0.36 s, then the second fails at its end */
     input_error("polaroverture", "offset=0.2:duration=0.16", 1);
     /* the main input fails during the transition (its last frame is held) */

@@ -52,7 +52,7 @@ for want in "Command 'switch 0' refused: input 0 is already shown" \
             "Command 'switch 3' refused: expected an input from 0 to 2" \
             "Command 'switch 2' refused: a transition from input 0 to 1 runs until 1.720 s" \
             "Command 'cut x' refused: expected an input from 0 to 2" \
-            "Command 'speed 2' refused: no such command; the commands are switch, cut, curve, x0, y0, reach, softness, easing, invert, spin" \
+            "Command 'speed 2' refused: no such command; the commands are switch, cut, preview, status, curve, x0, y0, reach, softness, easing, invert, spin" \
             "Command 'timing area' refused: this option cannot change at run time"; do
     check "refused: $want" sh -c 'echo "$0" | grep -qF "$1"' "$log" "$want"
 done
