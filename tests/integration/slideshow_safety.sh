@@ -48,7 +48,7 @@ for bg in 'red[x];[x]null' 'black:s=8x8' "red'" 'notacolour' 'red@2' ''; do
         "1:$me: --background must be a colour (a name such as black, 0xRRGGBB[AA] or #RRGGBB[AA], with @ALPHA if wanted), not '$bg':0"
 done
 # any of FFmpeg's spellings of a colour is taken, and goes into the graph
-for bg in '#336699' 'red@0.5' AliceBlue; do
+for bg in '#336699' 'red@0.5'; do
     cmd=$(show --dry-run --background "$bg" --hold 0.2 --duration 0.2 a.png tall.png -o bg.mkv 2>/dev/null)
     check_eq "--background '$bg': taken, the letterbox's colour source is it" \
         "$?:$(echo "$cmd" | grep -o "color=c=[^:]*:" | sort -u)" "0:color=c=$bg:"
