@@ -20,16 +20,20 @@
  */
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "libavutil/attributes.h"
 #include "libavutil/avstring.h"
 #include "libavutil/common.h"
 #include "libavutil/error.h"
+#include "libavutil/eval.h"
 #include "libavutil/log.h"
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
-#include "libavutil/time.h"
+#include "libavutil/thread.h"
 
 #include "config.h"
 #include "polaroverture_mask.h"
@@ -54,12 +58,352 @@ static const POCurvePreset curve_presets[] = {
 };
 
 static const char *const curve_var_names[] = { "theta", "W", "H", NULL };
+static const char *const center_var_names[] = { "W", "H", NULL };
+
+/*
+ * The cost of an expression as libavutil/eval.c parses it. Its parser
+ * takes any text from a function's name to the next '(' for that function
+ * ("while.(1,1)" is while(1,1)), so no look at the text alone can tell
+ * which functions an expression calls: parse_expr() to parse_primary() are
+ * mirrored here step by step, on the same text without white space, the
+ * same in FFmpeg 5.1 to 9.0. Their quirks are kept, as they decide where
+ * the parse goes on: a second or third argument that fails to parse is
+ * dropped and the parse goes on where it stopped, and a nesting that fails
+ * does not give its level back.
+ */
+
+/* eval.c's limits: the nesting of parse_expr(), the depth of the tree */
+#define EVAL_STACK      100
+#define EVAL_MAX_DEPTH  100
+
+/* more operations than any expression is allowed: counts stop there */
+#define OPS_CAP         (1U << 30)
+
+typedef struct ExprScan {
+    const char *s;              ///< eval.c's Parser.s
+    const char *const *consts;  ///< the caller's constants
+    int stack_index;            ///< eval.c's Parser.stack_index
+} ExprScan;
+
+/** What an evaluation of a (sub)tree costs. */
+typedef struct ExprCost {
+    /** the nodes an evaluation visits, at most OPS_CAP */
+    unsigned ops;
+    int depth;                  ///< eval.c's AVExpr.depth
+    /** the first function whose cost has no small bound, or NULL */
+    const char *refused;
+} ExprCost;
+
+/* eval.c's strmatch(): s starts with the name, and the name ends there */
+static int name_at(const char *s, const char *name)
+{
+    int i;
+
+    for (i = 0; name[i]; i++)
+        if (name[i] != s[i])
+            return 0;
+    /* eval.c's IS_IDENTIFIER_CHAR() */
+    return !(s[i] - '0' <= 9U || s[i] - 'a' <= 25U || s[i] - 'A' <= 25U ||
+             s[i] == '_');
+}
+
+/** One node over the cost of its operands. */
+static void add_operand(ExprCost *node, const ExprCost *operand)
+{
+    node->ops = FFMIN((uint64_t)node->ops + operand->ops, OPS_CAP);
+    node->depth = FFMAX(node->depth, operand->depth + 1);
+    if (!node->refused)
+        node->refused = operand->refused;
+}
+
+/* eval.c's make_eval_expr(): a binary operator over e0 and e1 */
+static int scan_operator(ExprCost *e0, const ExprCost *e1)
+{
+    ExprCost node = { .ops = 1 };
+
+    add_operand(&node, e0);
+    add_operand(&node, e1);
+    *e0 = node;
+    return node.depth > EVAL_MAX_DEPTH ? AVERROR(EINVAL) : 0;
+}
+
+static int scan_expr(ExprScan *sc, ExprCost *cost);
+
+/*
+ * eval.c's functions. refused: its cost has no small bound: while() may
+ * never end, taylor() and root() evaluate their first argument up to 1000
+ * and 2024 times, nested as often as written, gcd() loops up to 128 times
+ * in av_gcd(), and print() logs a line each evaluation. twice: its first
+ * argument is evaluated twice (clip(), nested, doubles the cost each
+ * level). probed: not in every FFmpeg version, see probe_functions().
+ */
+static const struct {
+    const char *name;
+    int refused, twice, probed;
+} eval_functions[] = {
+    { "sinh" }, { "cosh" }, { "tanh" }, { "sin" }, { "cos" }, { "tan" },
+    { "atan" }, { "asin" }, { "acos" }, { "exp" }, { "log" }, { "abs" },
+    { "time" }, { "squish" }, { "gauss" }, { "mod" }, { "max" }, { "min" },
+    { "eq" }, { "gte" }, { "gt" }, { "lte" }, { "lt" }, { "ld" },
+    { "isnan" }, { "isinf" }, { "st" }, { "while", 1 }, { "taylor", 1 },
+    { "root", 1 }, { "floor" }, { "ceil" }, { "trunc" }, { "round" },
+    { "sqrt" }, { "not" }, { "pow" }, { "print", 1 }, { "random" },
+    { "randomi", 0, 0, 1 }, { "hypot" }, { "gcd", 1 }, { "if" }, { "ifnot" },
+    { "bitand" }, { "bitor" }, { "between" }, { "clip", 0, 1 },
+    { "atan2" }, { "lerp" }, { "sgn" },
+};
+
+static AVOnce probe_once = AV_ONCE_INIT;
+static int have_randomi;
+
+/* whether this libavutil's parser knows randomi() (FFmpeg 5.1's does not) */
+static void probe_functions(void)
+{
+    AVExpr *e = NULL;
+
+    /* quietly: a refusal is the answer, not an error */
+    have_randomi = av_expr_parse(&e, "randomi(0,0,1)", NULL, NULL, NULL, NULL,
+                                 NULL, AV_LOG_DEBUG - AV_LOG_ERROR, NULL) >= 0;
+    av_expr_free(e);
+}
+
+/* eval.c's parse_primary() */
+static int scan_primary(ExprScan *sc, ExprCost *cost)
+{
+    static const char *const builtin[] = { "E", "PI", "PHI", "QP2LAMBDA",
+                                            NULL };
+    const char *const *names[] = { sc->consts, builtin };
+    const char *next = sc->s;
+    ExprCost arg[3] = { { 0 } };
+    int have[3] = { 1, 0, 0 }, ret, f;
+    char *end;
+
+    *cost = (ExprCost){ .ops = 1 };
+    /* a number, as the parser reads it (and in the same locale) */
+    av_strtod(sc->s, &end);
+    if (end != sc->s) {
+        sc->s = end;
+        return 0;
+    }
+    for (int k = 0; k < FF_ARRAY_ELEMS(names); k++)
+        for (int i = 0; names[k][i]; i++)
+            if (name_at(sc->s, names[k][i])) {
+                sc->s += strlen(names[k][i]);
+                return 0;
+            }
+
+    /* a function: its name, then anything up to '(' */
+    sc->s = strchr(sc->s, '(');
+    if (!sc->s) {
+        sc->s = next;
+        return AVERROR(EINVAL);
+    }
+    sc->s++;
+    if (*next == '(') {     /* a parenthesis, no node */
+        if ((ret = scan_expr(sc, cost)) < 0)
+            return ret;
+        if (*sc->s != ')')
+            return AVERROR(EINVAL);
+        sc->s++;
+        return 0;
+    }
+    if ((ret = scan_expr(sc, &arg[0])) < 0)
+        return ret;
+    for (int i = 1; i < 3; i++)
+        if (*sc->s == ',') {
+            sc->s++;
+            have[i] = scan_expr(sc, &arg[i]) >= 0;
+        }
+    if (*sc->s != ')')
+        return AVERROR(EINVAL);
+    sc->s++;
+
+    for (f = 0; f < FF_ARRAY_ELEMS(eval_functions); f++)
+        if (name_at(next, eval_functions[f].name) &&
+            (!eval_functions[f].probed || have_randomi))
+            break;
+    if (f == FF_ARRAY_ELEMS(eval_functions))
+        return AVERROR(EINVAL);
+    if (eval_functions[f].refused)
+        cost->refused = eval_functions[f].name;
+    for (int i = 0; i < 3; i++)
+        if (have[i])
+            add_operand(cost, &arg[i]);
+    if (eval_functions[f].twice)
+        cost->ops = FFMIN((uint64_t)cost->ops + arg[0].ops, OPS_CAP);
+    return cost->depth > EVAL_MAX_DEPTH ? AVERROR(EINVAL) : 0;
+}
+
+/* eval.c's parse_dB() and parse_pow(): a sign is no node */
+static int scan_signed(ExprScan *sc, ExprCost *cost)
+{
+    if (*sc->s == '-') {
+        char *next;
+        av_unused double ignored = strtod(sc->s, &next);
+        if (next != sc->s && next[0] == 'd' && next[1] == 'B')
+            return scan_primary(sc, cost);
+    }
+    sc->s += *sc->s == '+' || *sc->s == '-';
+    return scan_primary(sc, cost);
+}
+
+/* eval.c's parse_factor(), parse_term() and parse_subexpr(): level 0 is
+ * a^b, 1 a*b and a/b, 2 a+b and a-b (whose sign the operand takes) */
+static int scan_level(ExprScan *sc, ExprCost *cost, int level)
+{
+    static const char ops[3][3] = { "^", "*/", "+-" };
+    ExprCost e1;
+    int ret;
+
+    if ((ret = level ? scan_level(sc, cost, level - 1)
+                     : scan_signed(sc, cost)) < 0)
+        return ret;
+    while (*sc->s && strchr(ops[level], *sc->s)) {
+        sc->s += level < 2;
+        if ((ret = level ? scan_level(sc, &e1, level - 1)
+                         : scan_signed(sc, &e1)) < 0 ||
+            (ret = scan_operator(cost, &e1)) < 0)
+            return ret;
+    }
+    return 0;
+}
+
+/* eval.c's parse_expr(): a;b */
+static int scan_expr(ExprScan *sc, ExprCost *cost)
+{
+    ExprCost e1;
+    int ret;
+
+    if (sc->stack_index <= 0)
+        return AVERROR(EINVAL);
+    sc->stack_index--;
+    if ((ret = scan_level(sc, cost, 2)) < 0)
+        return ret;
+    while (*sc->s == ';') {
+        sc->s++;
+        if ((ret = scan_level(sc, &e1, 2)) < 0 ||
+            (ret = scan_operator(cost, &e1)) < 0)
+            return ret;
+    }
+    sc->stack_index++;
+    return 0;
+}
+
+/**
+ * The cost of an evaluation of expr, which av_expr_parse() took with the
+ * constants consts (and no functions of the caller's).
+ * @return 0, or AVERROR(EINVAL) where the scan does not parse what
+ *         av_expr_parse() did (never, unless a version of it differs)
+ */
+static int expr_cost(ExprCost *cost, const char *expr,
+                     const char *const *consts)
+{
+    ExprScan sc = { .consts = consts, .stack_index = EVAL_STACK };
+    char *text = av_malloc(strlen(expr) + 1), *w = text;
+    int ret;
+
+    if (!text)
+        return AVERROR(ENOMEM);
+    ff_thread_once(&probe_once, probe_functions);
+    for (const char *s = expr; *s; s++)
+        if (!av_isspace(*s))
+            *w++ = *s;
+    *w = 0;
+    sc.s = text;
+    ret = scan_expr(&sc, cost);
+    if (ret >= 0 && *sc.s)
+        ret = AVERROR(EINVAL);
+    av_free(text);
+    return ret;
+}
+
+static av_printf_format(4, 5)
+int refuse(void *log_ctx, char *why, int why_len, const char *fmt, ...);
+
+/** Log a refusal, and keep it in why (NULL or why_len bytes). */
+static int refuse(void *log_ctx, char *why, int why_len, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof(msg), fmt, ap);
+    va_end(ap);
+    av_log(log_ctx, AV_LOG_ERROR, "%s\n", msg);
+    if (why && why_len > 0)
+        av_strlcpy(why, msg, why_len);
+    return AVERROR(EINVAL);
+}
+
+/**
+ * Parse an expression of an option and refuse it unless its evaluation
+ * has a small bound, decided from its text alone: the same answer on every
+ * machine and under any load.
+ * @param shown  the option's value, for messages (a preset's name)
+ * @param what   where it is, for messages: "a curve"
+ * @param whose  what must take a bounded time: "131074 samples"
+ * @param expected what the option takes, for a parse error
+ */
+static int parse_bounded(AVExpr **e, void *log_ctx, const char *option,
+                         const char *shown, const char *expr,
+                         const char *const *consts, const char *what,
+                         const char *whose, const char *expected, char *why,
+                         int why_len)
+{
+    ExprCost cost = { 0 };
+    char count[32];
+    int ret;
+
+    ret = av_expr_parse(e, expr, consts, NULL, NULL, NULL, NULL, 0, log_ctx);
+    if (ret == AVERROR(ENOMEM))
+        return ret;
+    if (ret < 0)
+        return refuse(log_ctx, why, why_len, "Invalid %s '%.*s%s': expected "
+                      "%s", option, PO_SHOWN(shown), expected);
+    ret = expr_cost(&cost, expr, consts);
+    if (ret >= 0 && !cost.refused && cost.ops <= PO_EXPR_MAX_OPS)
+        return 0;
+    av_expr_free(*e);
+    *e = NULL;
+    if (ret == AVERROR(ENOMEM))
+        return ret;
+    if (cost.refused)
+        return refuse(log_ctx, why, why_len, "Invalid %s '%.*s%s': %s() is "
+                      "not allowed in %s, whose %s must take a bounded time",
+                      option, PO_SHOWN(shown), cost.refused, what, whose);
+    if (ret < 0)
+        cost.ops = OPS_CAP;
+    snprintf(count, sizeof(count), cost.ops < OPS_CAP ? "%u" : "%u or more",
+             cost.ops);
+    return refuse(log_ctx, why, why_len, "Invalid %s '%.*s%s': at most %d "
+                  "operations are allowed, and it has %s (a number, a name, "
+                  "an operator or a function is one, clip() counts its first "
+                  "argument twice): its %s must take a bounded time", option,
+                  PO_SHOWN(shown), PO_EXPR_MAX_OPS, count, whose);
+}
+
+static int parse_center(AVExpr **e, void *log_ctx, const char *option,
+                        const char *expr, char *why, int why_len)
+{
+    return parse_bounded(e, log_ctx, option, expr, expr, center_var_names,
+                         option, "evaluation", "an expression in W and H",
+                         why, why_len);
+}
+
+int ff_polaroverture_center_check(void *log_ctx, const char *option,
+                                  const char *expr, char *why, int why_len)
+{
+    AVExpr *e = NULL;
+    int ret = parse_center(&e, log_ctx, option, expr, why, why_len);
+
+    av_expr_free(e);
+    return ret;
+}
 
 int ff_polaroverture_eval_center(void *log_ctx, const char *option,
                                  const char *expr, double w, double h,
-                                 double *value)
+                                 double *value, char *why, int why_len)
 {
-    static const char *const var_names[] = { "W", "H", NULL };
     const double vars[] = { w, h };
     AVExpr *e = NULL;
     int ret;
@@ -67,22 +411,15 @@ int ff_polaroverture_eval_center(void *log_ctx, const char *option,
     /* not av_expr_parse_and_eval(): it returns the same error and NaN for an
      * expression that does not parse and one that evaluates to NaN, which
      * the messages tell apart */
-    ret = av_expr_parse(&e, expr, var_names, NULL, NULL, NULL, NULL, 0,
-                        log_ctx);
-    if (ret < 0) {
-        av_log(log_ctx, AV_LOG_ERROR,
-               "Invalid %s '%s': expected an expression in W and H\n",
-               option, expr);
+    if ((ret = parse_center(&e, log_ctx, option, expr, why, why_len)) < 0)
         return ret;
-    }
     *value = av_expr_eval(e, vars, NULL);
     av_expr_free(e);
-    if (!isfinite(*value)) {
-        av_log(log_ctx, AV_LOG_ERROR, "Invalid %s '%s': it evaluates to %s, "
-               "a finite number of pixels is required\n", option, expr,
-               isnan(*value) ? "NaN" : *value > 0 ? "+inf" : "-inf");
-        return AVERROR(EINVAL);
-    }
+    if (!isfinite(*value))
+        return refuse(log_ctx, why, why_len, "Invalid %s '%.*s%s': it "
+                      "evaluates to %s, a finite number of pixels is "
+                      "required", option, PO_SHOWN(expr),
+                      isnan(*value) ? "NaN" : *value > 0 ? "+inf" : "-inf");
     return 0;
 }
 
@@ -95,104 +432,33 @@ static const char *preset_expr(const char *name)
     return NULL;
 }
 
-/**
- * The first of av_expr's iterating functions that expr calls, or NULL: a
- * while() may never end, and taylor() and root() evaluate their argument
- * up to 2024 times, nested as often as written, where a curve is evaluated
- * 2^17 times per build.
- */
-static int name_char(char c)
-{
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' ||
-           av_isdigit(c);
-}
-
-static const char *iterating_function(const char *expr)
-{
-    static const char *const iterating[] = { "while", "taylor", "root" };
-    const char *p = expr;
-
-    while (*p) {
-        const char *name = p, *next;
-
-        if (av_isdigit(*p) || *p == '.') {
-            /* a number's digits and exponent are not a name */
-            while (name_char(*p) || *p == '.')
-                p++;
-            continue;
-        }
-        if (!name_char(*p)) {
-            p++;
-            continue;
-        }
-        while (name_char(*p))
-            p++;
-        for (next = p; av_isspace(*next); next++)
-            ;
-        for (int i = 0; *next == '(' && i < FF_ARRAY_ELEMS(iterating); i++)
-            if (p - name == strlen(iterating[i]) &&
-                !strncmp(name, iterating[i], p - name))
-                return iterating[i];
-    }
-    return NULL;
-}
-
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
-                                 void *log_ctx)
+                                 void *log_ctx, char *why, int why_len)
 {
     const char *preset = preset_expr(curve);
-    const char *iterating = preset ? NULL : iterating_function(curve);
+    char whose[32];
+
+    snprintf(whose, sizeof(whose), "%d samples", PO_CURVE_EVALS);
+    return parse_bounded(expr, log_ctx, "curve", curve, preset ? preset : curve,
+                         curve_var_names, "a curve", whose, "a preset (cos, "
+                         "sin2, cos2, cossin, cosec3, circle, cardioid, rose3, "
+                         "rose4, lemniscate) or an expression in theta, W and "
+                         "H", why, why_len);
+}
+
+int ff_polaroverture_shape_parse(AVExpr **curve, void *log_ctx,
+                                 const char *curve_str, const char *x0,
+                                 const char *y0)
+{
     int ret;
 
-    /* a long curve is shown by its start: av_log cuts its lines at 1 kB */
-    const int shown = 96, cut = strlen(curve) > shown;
-
-    if (iterating) {
-        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%.*s%s': %s() is not "
-               "allowed in a curve, whose %d samples must take a bounded "
-               "time\n", shown, curve, cut ? "..." : "", iterating,
-               PO_CURVE_EVALS);
-        return AVERROR(EINVAL);
-    }
-    ret = av_expr_parse(expr, preset ? preset : curve, curve_var_names,
-                        NULL, NULL, NULL, NULL, 0, log_ctx);
-    if (ret < 0)
-        av_log(log_ctx, AV_LOG_ERROR, "Invalid curve '%.*s%s': expected a "
-               "preset (cos, sin2, cos2, cossin, cosec3, circle, cardioid, "
-               "rose3, rose4, lemniscate) or an expression in theta, W and "
-               "H\n", shown, curve, cut ? "..." : "");
-    return ret;
+    /* x0 and y0 are evaluated once the frame size is known, but refused
+     * now already */
+    if ((ret = ff_polaroverture_center_check(log_ctx, "x0", x0, NULL, 0)) < 0 ||
+        (ret = ff_polaroverture_center_check(log_ctx, "y0", y0, NULL, 0)) < 0)
+        return ret;
+    return ff_polaroverture_curve_parse(curve, curve_str, log_ctx, NULL, 0);
 }
-
-/*
- * The bound on sampling a curve: a build may not keep a live stream (or a
- * Ctrl-C) waiting longer. A sampling is refused once it has taken this
- * long, or early, once it has taken a quarter of it and would take four
- * times as long.
- */
-#define SAMPLE_MAX_US   2000000
-
-/**
- * Keep the time of a sampling of n of total evaluations within
- * SAMPLE_MAX_US.
- */
-static int sample_in_time(void *log_ctx, int64_t start, int n, int total)
-{
-    int64_t elapsed = av_gettime_relative() - start;
-    double projected = (double)elapsed * total / n;
-
-    if (elapsed <= SAMPLE_MAX_US &&
-        (elapsed <= SAMPLE_MAX_US / 4 || projected <= 4 * SAMPLE_MAX_US))
-        return 0;
-    av_log(log_ctx, AV_LOG_ERROR, "The curve is too slow to sample: %d of "
-           "its %d evaluations took %.2f s, all of them would take about "
-           "%.0f s, and a build may take at most %d s; simplify the curve\n",
-           n, total, elapsed / 1e6, projected / 1e6, SAMPLE_MAX_US / 1000000);
-    return AVERROR(EINVAL);
-}
-
-/* how many evaluations a sampling does between looks at the clock */
-#define SAMPLE_CLOCK_EVERY 256
 
 /* theta in (-pi, pi] of a diamond angle */
 static double diamond_theta(double d)
@@ -202,14 +468,11 @@ static double diamond_theta(double d)
     return theta > M_PI ? theta - 2 * M_PI : theta;
 }
 
-int ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                  double h, int turning, void *log_ctx)
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                   double h, int turning)
 {
     const int quarter = PO_CURVE_STEPS / 4;
-    const int total = (PO_CURVE_STEPS + 1) * (1 + !!turning);
-    const int64_t start = av_gettime_relative();
     double vars[3] = { 0, w, h };
-    int n = 0, ret;
 
     /* diamond_theta() of 4 i / STEPS, whose atan2 is the same in each
      * quadrant */
@@ -221,26 +484,17 @@ int ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
             curve->rdir[q * quarter + j] =
                 1 / fabs(av_expr_eval(expr, vars, NULL));
         }
-        n += 4;
-        if (!(n % SAMPLE_CLOCK_EVERY) &&
-            (ret = sample_in_time(log_ctx, start, n, total)) < 0)
-            return ret;
     }
     vars[0] = 0;
     curve->rdir[PO_CURVE_STEPS] = 1 / fabs(av_expr_eval(expr, vars, NULL));
     curve->rdir[PO_CURVE_STEPS + 1] = curve->rdir[PO_CURVE_STEPS];
-    n++;
 
     if (!turning)
-        return 0;
+        return;
     for (int i = 0; i <= PO_CURVE_STEPS; i++) {
         vars[0] = -M_PI + i * (2 * M_PI / PO_CURVE_STEPS);
         curve->theta[i] = fabs(av_expr_eval(expr, vars, NULL));
-        if (!(++n % SAMPLE_CLOCK_EVERY) &&
-            (ret = sample_in_time(log_ctx, start, n, total)) < 0)
-            return ret;
     }
-    return 0;
 }
 
 /* a table of size entries over one turn at position u in [0, size] */

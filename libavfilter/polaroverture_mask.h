@@ -436,34 +436,73 @@ enum POAngle  { PO_ANGLE_FULL, PO_ANGLE_HALF };
       0, AV_OPT_TYPE_CONST, { .i64 = PO_ANGLE_HALF }, 0, 0, flags,            \
       .unit = "angle" }
 /**
- * Evaluate a start point coordinate, an expression in W and H.
- * @return 0, or an error naming the option if it does not parse or is not
- *         finite
+ * The most operations an expression of curve, x0 or y0 may have: the
+ * numbers, names, operators and functions that one evaluation visits (the
+ * first argument of clip() twice). It bounds a build, whose sampling of a
+ * curve evaluates it PO_CURVE_EVALS times, by the expression's text alone:
+ * the same expression is accepted on every machine and under any load.
+ * The slowest such curve found, tan(1e300*tan(1e300*...(theta))), takes
+ * 0.25 s of CPU time to sample on a 2020s x86 core; the presets take 2 to 7
+ * operations.
+ */
+#define PO_EXPR_MAX_OPS 64
+
+/**
+ * A value for "%.*s%s" in a message: its start, as av_log cuts its lines at
+ * 1 kB.
+ */
+#define PO_SHOWN_CHARS  96
+#define PO_SHOWN(s)     PO_SHOWN_CHARS, (s), strlen(s) > PO_SHOWN_CHARS ? "..." : ""
+
+/**
+ * Check a start point coordinate, an expression in W and H: it parses,
+ * calls none of the functions whose cost has no small bound (while(),
+ * taylor(), root(), gcd(), print()) and has at most PO_EXPR_MAX_OPS
+ * operations.
+ * @param option "x0" or "y0", for the messages
+ * @param why    NULL, or where the reason of a refusal is kept (why_len
+ *               bytes), as logged
+ * @return 0, or a negative AVERROR code (logged)
+ */
+int ff_polaroverture_center_check(void *log_ctx, const char *option,
+                                  const char *expr, char *why, int why_len);
+
+/**
+ * Evaluate a start point coordinate, checked as by
+ * ff_polaroverture_center_check().
+ * @return 0, or an error naming the option (logged, and kept in why) if it
+ *         is refused or not finite
  */
 int ff_polaroverture_eval_center(void *log_ctx, const char *option,
                                  const char *expr, double w, double h,
-                                 double *value);
+                                 double *value, char *why, int why_len);
 
 /**
- * Parse a curve: a preset name or an expression in theta, W and H, without
- * the iterating functions while(), taylor() and root(), whose cost has no
- * bound.
+ * Parse a curve: a preset name or an expression in theta, W and H, checked
+ * as x0 and y0 are (ff_polaroverture_center_check()).
+ * @param why NULL, or where the reason of a refusal is kept (why_len bytes)
  * @return 0 or a negative AVERROR code; the error is logged on log_ctx
  */
 int ff_polaroverture_curve_parse(AVExpr **expr, const char *curve,
-                                 void *log_ctx);
+                                 void *log_ctx, char *why, int why_len);
 
-/** The most evaluations of a curve a sampling makes (with spin). */
+/**
+ * The options of a shape at a filter's init: parse the curve, and check x0
+ * and y0, which are evaluated once the frame size is known.
+ */
+int ff_polaroverture_shape_parse(AVExpr **curve, void *log_ctx,
+                                 const char *curve_str, const char *x0,
+                                 const char *y0);
+
+/** The evaluations of a curve a sampling makes (with spin). */
 #define PO_CURVE_EVALS  (2 * (PO_CURVE_STEPS + 1))
 
 /**
  * Sample 1 / |f| into the rdir table of a curve, and |f| into the theta table
- * too if it turns (spin).
- * @return 0, or AVERROR(EINVAL) (logged) if the curve is too slow to
- *         sample in the time a build may take
+ * too if it turns (spin): PO_CURVE_EVALS / 2 evaluations each.
  */
-int ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
-                                  double h, int turning, void *log_ctx);
+void ff_polaroverture_curve_sample(POCurve *curve, AVExpr *expr, double w,
+                                   double h, int turning);
 
 /**
  * Build the reveal-time map of a curve turning by spin radians, in slices:

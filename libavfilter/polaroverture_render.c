@@ -90,7 +90,8 @@ int ff_polaroverture_render_formats(AVFilterFormats **formats)
 
 int ff_polaroverture_render_init(AVFilterContext *ctx, PORender *r)
 {
-    return ff_polaroverture_curve_parse(&r->curve, r->curve_str, ctx);
+    return ff_polaroverture_shape_parse(&r->curve, ctx, r->curve_str,
+                                        r->x0_str, r->y0_str);
 }
 
 static void free_masks(POMask *masks)
@@ -105,7 +106,6 @@ void ff_polaroverture_render_uninit(PORender *r)
     r->curve = NULL;
     free_masks(r->masks);
     av_freep(&r->curve_tab);
-    av_freep(&r->curve_next);
     av_freep(&r->area_scratch);
     ff_polaroverture_spin_free(&r->spin_map);
     for (int i = 0; i < FF_ARRAY_ELEMS(r->tile_weight); i++) {
@@ -298,21 +298,18 @@ static int build_masks(AVFilterContext *ctx, PORender *r, AVExpr *curve,
                                                        : PO_CODES_LINEAR;
     int ret;
 
-    ret = ff_polaroverture_eval_center(ctx, "x0", r->x0_str, w, h, &pp.x0);
+    ret = ff_polaroverture_eval_center(ctx, "x0", r->x0_str, w, h, &pp.x0,
+                                       NULL, 0);
     if (ret < 0)
         return ret;
-    ret = ff_polaroverture_eval_center(ctx, "y0", r->y0_str, w, h, &pp.y0);
+    ret = ff_polaroverture_eval_center(ctx, "y0", r->y0_str, w, h, &pp.y0,
+                                       NULL, 0);
     if (ret < 0)
         return ret;
 
     if (!r->curve_tab) {
         r->curve_tab = av_malloc(sizeof(*r->curve_tab));
         if (!r->curve_tab)
-            return AVERROR(ENOMEM);
-    }
-    if (new_curve && r->curve_tab_valid && !r->curve_next) {
-        r->curve_next = av_malloc(sizeof(*r->curve_next));
-        if (!r->curve_next)
             return AVERROR(ENOMEM);
     }
     /* area timing's counts: a slice per thread, as each slice's counts are
@@ -326,15 +323,8 @@ static int build_masks(AVFilterContext *ctx, PORender *r, AVExpr *curve,
     }
     /* the sampled curve is kept for the commands that move it */
     if (new_curve || !r->curve_tab_valid || (r->spin && !r->curve_tab_theta)) {
-        /* a new curve goes to a table of its own: one that is too slow to
-         * sample leaves the one in use as it was */
-        POCurve *tab = new_curve && r->curve_tab_valid ? r->curve_next
-                                                        : r->curve_tab;
-        ret = ff_polaroverture_curve_sample(tab, curve, w, h, !!r->spin, ctx);
-        if (ret < 0)
-            return ret;
-        if (tab != r->curve_tab)
-            FFSWAP(POCurve *, r->curve_tab, r->curve_next);
+        /* its time is bounded by its text (ff_polaroverture_curve_parse()) */
+        ff_polaroverture_curve_sample(r->curve_tab, curve, w, h, !!r->spin);
         /* until the masks are built from it, it is not the curve in use */
         r->curve_tab_valid = 0;
         r->curve_tab_theta = !!r->spin;
@@ -456,7 +446,8 @@ static int restore_built(AVFilterContext *ctx, PORender *r)
         if ((ret = av_opt_set(ctx->priv, geometry_options[i], r->built[i],
                               0)) < 0)
             return ret;
-    if ((ret = ff_polaroverture_curve_parse(&curve, r->curve_str, ctx)) < 0)
+    if ((ret = ff_polaroverture_curve_parse(&curve, r->curve_str, ctx, NULL,
+                                            0)) < 0)
         return ret;
     FFSWAP(AVExpr *, r->curve, curve);
     av_expr_free(curve);
@@ -511,8 +502,8 @@ int ff_polaroverture_render_config(AVFilterContext *ctx, PORender *r, int w,
 
 /**
  * Build the masks for the geometry commands received since the last frame,
- * once however many they were. A shape that cannot be built (a curve too
- * slow to sample) is undone: the stream goes on with the masks it had.
+ * once however many they were. A shape that cannot be built is undone:
+ * the stream goes on with the masks it had.
  */
 static int apply_commands(AVFilterContext *ctx, PORender *r)
 {
@@ -776,27 +767,30 @@ int ff_polaroverture_render_frame(AVFilterContext *ctx, PORender *r,
 
 /**
  * Check a geometry option just set by a command; the masks are built at
- * the next frame.
+ * the next frame. The reason of a refusal goes to why.
  */
 static int check_geometry(AVFilterContext *ctx, PORender *r,
-                          const char *option)
+                          const char *option, char *why, int why_len)
 {
     AVExpr *curve = NULL;
     double value;
     int ret = 0;
 
     if (!strcmp(option, "curve")) {
-        if ((ret = ff_polaroverture_curve_parse(&curve, r->curve_str, ctx)) < 0)
+        if ((ret = ff_polaroverture_curve_parse(&curve, r->curve_str, ctx, why,
+                                                why_len)) < 0)
             return ret;
         FFSWAP(AVExpr *, r->curve, curve);
         av_expr_free(curve);
         r->curve_changed = 1;
-    } else if (r->w && (!strcmp(option, "x0") || !strcmp(option, "y0"))) {
-        /* before configuration, the configuration evaluates them */
-        ret = ff_polaroverture_eval_center(ctx, option,
-                                           option[0] == 'x' ? r->x0_str
-                                                            : r->y0_str,
-                                           r->w, r->h, &value);
+    } else if (!strcmp(option, "x0") || !strcmp(option, "y0")) {
+        const char *expr = option[0] == 'x' ? r->x0_str : r->y0_str;
+
+        /* before configuration, the configuration evaluates it */
+        ret = r->w ? ff_polaroverture_eval_center(ctx, option, expr, r->w, r->h,
+                                                  &value, why, why_len)
+                   : ff_polaroverture_center_check(ctx, option, expr, why,
+                                                   why_len);
     }
     r->masks_stale |= ret >= 0;
     return ret;
@@ -816,8 +810,9 @@ int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
     for (i = 0; i < FF_ARRAY_ELEMS(commands) && strcmp(cmd, commands[i]); i++)
         ;
     if (i == FF_ARRAY_ELEMS(commands)) {
-        av_log(ctx, AV_LOG_ERROR, "Command '%s %s' refused: %s; the commands "
-               "are %s" PO_RENDER_COMMANDS "\n", cmd, args ? args : "",
+        av_log(ctx, AV_LOG_ERROR, "Command '%s %.*s%s' refused: %s; the "
+               "commands are %s" PO_RENDER_COMMANDS "\n", cmd,
+               PO_SHOWN(args ? args : ""),
                av_opt_find(ctx->priv, cmd, NULL, 0, 0) ? "this option cannot "
                "change at run time" : "no such command", own);
         return AVERROR(ENOSYS);
@@ -826,12 +821,12 @@ int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
         return ret;
     ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags);
     if (ret >= 0 && changes_geometry(cmd) &&
-        (ret = check_geometry(ctx, r, cmd)) < 0)
+        (ret = check_geometry(ctx, r, cmd, NULL, 0)) < 0)
         av_opt_set(ctx->priv, cmd, previous, 0);
     av_free(previous);
     if (ret < 0)
         av_log(ctx, AV_LOG_ERROR,
-               "Command '%s %s' refused (%s); the previous value is kept\n",
-               cmd, args ? args : "", av_err2str(ret));
+               "Command '%s %.*s%s' refused (%s); the previous value is kept\n",
+               cmd, PO_SHOWN(args ? args : ""), av_err2str(ret));
     return ret;
 }

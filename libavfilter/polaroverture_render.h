@@ -78,7 +78,6 @@ typedef struct PORender {
     /* scratch of the mask builds, kept so that a command does not map
      * fresh memory */
     POCurve *curve_tab;
-    POCurve *curve_next;        ///< where a new curve is sampled
     int curve_tab_valid;        ///< curve_tab holds the curve in use
     int curve_tab_theta;        ///< and its theta table
     int has_direction;          ///< the curve is positive somewhere
@@ -177,7 +176,7 @@ typedef struct PORender {
 /** the runtime commands of the options above */
 #define PO_RENDER_COMMANDS "curve, x0, y0, reach, softness, easing, invert, spin"
 
-/** Parse the curve option (at the filter's init). */
+/** Parse the curve option and check x0 and y0 (at the filter's init). */
 int ff_polaroverture_render_init(AVFilterContext *ctx, PORender *r);
 
 void ff_polaroverture_render_uninit(PORender *r);

@@ -95,7 +95,8 @@ static av_cold int init(AVFilterContext *ctx)
 {
     PolarMaskContext *s = ctx->priv;
 
-    return ff_polaroverture_curve_parse(&s->curve, s->curve_str, ctx);
+    return ff_polaroverture_shape_parse(&s->curve, ctx, s->curve_str,
+                                        s->x0_str, s->y0_str);
 }
 
 static av_cold void uninit(AVFilterContext *ctx)
@@ -127,11 +128,11 @@ static int config_output(AVFilterLink *outlink)
                  av_rescale_q(s->duration, AV_TIME_BASE_Q, outlink->time_base);
 
     ret = ff_polaroverture_eval_center(ctx, "x0", s->x0_str, s->w, s->h,
-                                       &pp.x0);
+                                       &pp.x0, NULL, 0);
     if (ret < 0)
         return ret;
     ret = ff_polaroverture_eval_center(ctx, "y0", s->y0_str, s->w, s->h,
-                                       &pp.y0);
+                                       &pp.y0, NULL, 0);
     if (ret < 0)
         return ret;
     curve = av_malloc(sizeof(*curve));
@@ -143,9 +144,7 @@ static int config_output(AVFilterLink *outlink)
         ret = AVERROR(ENOMEM);
         goto end;
     }
-    ret = ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h, 0, ctx);
-    if (ret < 0)
-        goto end;
+    ff_polaroverture_curve_sample(curve, s->curve, s->w, s->h, 0);
     ff_polaroverture_mask_dsp_init(&dsp);
     ff_polaroverture_mask_build(&mask, curve, &pp, &dsp,
                                 s->timing == PO_TIMING_AREA ? PO_CODES_SPREAD

@@ -71,8 +71,8 @@ one="testsrc2=s=$S:r=25:d=0.6,sendcmd=c='0.28 polaroverture x0 60, polaroverture
 check_eq "after the flood, the frames of its last values" "$(crc_of "$fl")" "$(crc_of "$one")"
 
 # --- a curve's cost is bounded: while(), taylor() and root() are refused,
-# and a curve too slow to sample in 2 s is refused early (one took 92 s,
-# deaf to Ctrl-C, before)
+# and so is a curve of more than 64 operations, by its text, before any
+# sample (one took 92 s, deaf to Ctrl-C, before; expressions.sh has more)
 out=$(ff -filter_complex "${G}polaroverture=curve=while(1\,1)" -f null - 2>&1)
 rc=$?
 check "while() in a curve: a clean error (exit status $rc)" failed_cleanly $rc
@@ -88,7 +88,7 @@ ff $script -f null - 2>"$WORK/slow.log"
 rc=$?
 took=$(( $(date +%s) - start ))
 check "a curve too slow to sample: a clean error (exit status $rc)" failed_cleanly $rc
-check "a curve too slow to sample: said so" grep -q "The curve is too slow to sample: .* a build may take at most 2 s; simplify the curve" "$WORK/slow.log"
+check "a curve too slow to sample: said so" grep -q "Invalid curve '.*': at most 64 operations are allowed, and it has 24580 " "$WORK/slow.log"
 check "a curve too slow to sample: refused within 4 s (in $took s)" test "$took" -le 4
 # as a command: the stream goes on with the shape it had
 printf '0.2 polaroverture curve %s;\n' "$slow" > "$WORK/slow.cmd"
@@ -97,6 +97,6 @@ ff -filter_complex "testsrc2=s=$S:r=25:d=0.6,sendcmd=f=$WORK/slow.cmd[a];smptehd
 rc=$?
 check_eq "a slow curve as a command: the stream goes on (exit status, frames)" "$rc:$(grep -c '^0,' "$WORK/slow.crc")" "0:15"
 check "a slow curve as a command: the previous shape is kept, and said so" \
-    grep -q "The shape the commands asked for cannot be built (Invalid argument); the previous one is kept" "$WORK/slow-cmd.log"
+    grep -q "Command 'curve .*' refused (Invalid argument); the previous value is kept" "$WORK/slow-cmd.log"
 check_eq "a slow curve as a command: the frames of the shape before" \
     "$(awk -F', *' '/^0,/ { print $2, $6 }' "$WORK/slow.crc")" "$(crc_of "${G}polaroverture=duration=0.4")"

@@ -42,8 +42,8 @@ static POCurve *sample(const char *curve, double w, double h)
     POCurve *absf = av_malloc(sizeof(*absf));
 
     ck_assert_ptr_nonnull(absf);
-    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL), 0);
-    ck_assert_int_eq(ff_polaroverture_curve_sample(absf, e, w, h, 1, NULL), 0);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL, NULL, 0), 0);
+    ff_polaroverture_curve_sample(absf, e, w, h, 1);
     av_expr_free(e);
     return absf;
 }
@@ -251,21 +251,175 @@ START_TEST(test_parse_errors)
 {
     AVExpr *e = NULL;
 
-    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "cos(", NULL), 0);
-    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "foo*theta", NULL), 0);
-    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "notapreset", NULL), 0);
-    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "W/H*cos(theta)+PI", NULL), 0);
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "cos(", NULL, NULL, 0), 0);
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "foo*theta", NULL, NULL, 0), 0);
+    ck_assert_int_lt(ff_polaroverture_curve_parse(&e, "notapreset", NULL, NULL, 0), 0);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "W/H*cos(theta)+PI", NULL, NULL, 0), 0);
     av_expr_free(e);
-    /* the iterating functions, however spaced, but not names that end in
-     * them or numbers before them */
-    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "while(1,1)", NULL), AVERROR(EINVAL));
-    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "1+taylor (theta,1)", NULL), AVERROR(EINVAL));
-    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, "2*root(ld(0)-1, 3)", NULL), AVERROR(EINVAL));
-    ck_assert_str_eq(iterating_function("1e3*root(theta,2)"), "root");
-    ck_assert_ptr_null(iterating_function("sqrt(theta)+2.5root"));
-    ck_assert_ptr_null(iterating_function("0x1f*cos(theta)+st(0,while_)"));
     ck_assert_str_eq(preset_expr("cosec3"), "0.25/sin(3*theta)");
     ck_assert_ptr_null(preset_expr("cosec"));
+}
+END_TEST
+
+/* the functions whose cost has no small bound, however spelled: eval.c
+ * takes the text from a name to the next '(' for that function */
+static const char *const unbounded[][2] = {
+    { "while(1,1)", "while" },
+    { "while.(1,1)", "while" },
+    { "while~(1,1)", "while" },
+    { "while+(1,1)", "while" },
+    { "while (1,1)", "while" },
+    { "while\t\n(1,1)", "while" },
+    { "while.junk$%(1,1)", "while" },
+    { "root.(root.(root.(theta-1e9,9),9),9)", "root" },
+    { "1+taylor (theta,1)", "taylor" },
+    { "2*root(ld(0)-1, 3)", "root" },
+    { "taylor..(theta,1)", "taylor" },
+    { "sin(theta)+0*while-(0,1)", "while" },
+    { "cos(theta)*(1+while.(lt(ld(0),1),st(0,1)))", "while" },
+    { "if(lt(theta,0),1,root=(theta,1))", "root" },
+    { "print(theta)", "print" },
+    { "print:(theta,56)", "print" },
+    { "gcd(theta*1e18,3)", "gcd" },
+    { "gcd.(3,2)", "gcd" },
+    { "max(theta,taylor*(1,2))", "taylor" },
+};
+
+START_TEST(test_unbounded_functions)
+{
+    const char *curve = unbounded[_i][0], *name = unbounded[_i][1];
+    AVExpr *e = (AVExpr *)&e;   /* not NULL: a refusal leaves none */
+    char why[512], want[512];
+
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, curve, NULL, why, sizeof(why)),
+                     AVERROR(EINVAL));
+    ck_assert_ptr_null(e);
+    snprintf(want, sizeof(want), "Invalid curve '%s': %s() is not allowed in a curve, "
+             "whose %d samples must take a bounded time", curve, name, PO_CURVE_EVALS);
+    ck_assert_str_eq(why, want);
+    /* the same in a start point, whose constants are W and H */
+    if (strstr(curve, "theta"))
+        return;
+    ck_assert_int_eq(ff_polaroverture_center_check(NULL, "y0", curve, why, sizeof(why)),
+                     AVERROR(EINVAL));
+    snprintf(want, sizeof(want), "Invalid y0 '%s': %s() is not allowed in y0, "
+             "whose evaluation must take a bounded time", curve, name);
+    ck_assert_str_eq(why, want);
+}
+END_TEST
+
+/* "abs(" n times, then a sum of m ones: n + 2 m - 1 operations */
+static char *chain(int n, int m)
+{
+    char *s = av_malloc(4 * n + 2 * m + n + 1), *p = s;
+
+    ck_assert_ptr_nonnull(s);
+    for (int i = 0; i < n; i++)
+        p += sprintf(p, "abs(");
+    for (int i = 0; i < m; i++)
+        p += sprintf(p, i ? "+1" : "1");
+    for (int i = 0; i < n; i++)
+        *p++ = ')';
+    *p = 0;
+    return s;
+}
+
+/* k clip()s around theta: clip() evaluates its first argument twice */
+static char *clips(int k)
+{
+    char *s = av_malloc(5 * k + 5 + 5 * k + 1), *p = s;
+
+    ck_assert_ptr_nonnull(s);
+    for (int i = 0; i < k; i++)
+        p += sprintf(p, "clip(");
+    p += sprintf(p, "theta");
+    for (int i = 0; i < k; i++)
+        p += sprintf(p, ",0,1)");
+    return s;
+}
+
+START_TEST(test_operation_limit)
+{
+    const int n = PO_EXPR_MAX_OPS;
+    char *s, why[512], want[512];
+    int k = 0;
+    AVExpr *e = NULL;
+    double v;
+
+    /* n operations: accepted; n + 1: refused, saying how many */
+    s = chain(1, n / 2);
+    ck_assert_int_eq(n % 2, 0);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, s, NULL, NULL, 0), 0);
+    av_expr_free(e);
+    e = NULL;
+    ck_assert_int_eq(ff_polaroverture_eval_center(NULL, "x0", s, 1, 1, &v, NULL, 0), 0);
+    ck_assert_double_eq(v, n / 2);
+    av_free(s);
+    s = chain(2, n / 2);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, s, NULL, why, sizeof(why)), AVERROR(EINVAL));
+    snprintf(want, sizeof(want), "Invalid curve '%s': at most %d operations are allowed, "
+             "and it has %d (a number, a name, an operator or a function is one, clip() "
+             "counts its first argument twice): its %d samples must take a bounded time",
+             s, n, n + 1, PO_CURVE_EVALS);
+    ck_assert_str_eq(why, want);
+    ck_assert_int_eq(ff_polaroverture_eval_center(NULL, "x0", s, 1, 1, &v, why, sizeof(why)),
+                     AVERROR(EINVAL));
+    snprintf(want, sizeof(want), "Invalid x0 '%s': at most %d operations are allowed, "
+             "and it has %d (a number, a name, an operator or a function is one, clip() "
+             "counts its first argument twice): its evaluation must take a bounded time",
+             s, n, n + 1);
+    ck_assert_str_eq(why, want);
+    av_free(s);
+
+    /* k clip()s have 2^(k+2) - 3 operations (5, 13, 29, ...): the most
+     * that are allowed, then one more; 60 are 2^62 */
+    while ((4 << (k + 1)) - 3 <= n)
+        k++;
+    s = clips(k);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, s, NULL, NULL, 0), 0);
+    av_expr_free(e);
+    e = NULL;
+    av_free(s);
+    s = clips(k + 1);
+    snprintf(want, sizeof(want), "and it has %d (", (4 << (k + 1)) - 3);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, s, NULL, why, sizeof(why)), AVERROR(EINVAL));
+    ck_assert_ptr_nonnull(strstr(why, want));
+    av_free(s);
+    s = clips(60);
+    ck_assert_int_eq(ff_polaroverture_curve_parse(&e, s, NULL, why, sizeof(why)), AVERROR(EINVAL));
+    ck_assert_ptr_nonnull(strstr(why, "and it has 1073741824 or more ("));
+    /* a long expression is shown by its start */
+    snprintf(want, sizeof(want), "Invalid curve '%.96s...': at most %d operations", s, n);
+    ck_assert_ptr_eq(strstr(why, want), why);
+    av_free(s);
+    ck_assert_ptr_null(e);
+}
+END_TEST
+
+/* what users write is accepted, and so are texts eval.c reads without
+ * calling the functions they name */
+static const char *const bounded[] = {
+    "cos", "sin2", "cos2", "cossin", "cosec3", "circle", "cardioid", "rose3",
+    "rose4", "lemniscate",
+    "cos(3*theta)", "sqrt(max(cos(2*theta),0))", "if(lt(theta,0),1,2)", "W/H*sin(theta)",
+    "1 + 0.3*cos(5*theta) + 0.1*sin(13*theta)", "clip(cos(theta),0.2,1)",
+    "-3dB+cos(theta)", "0x1f*cos(theta)/31", "abs(theta)^0.5", "st(0,theta);ld(0)*2",
+    /* the name of the function is "sin"; ".while" is text up to '(' */
+    "sin.while(theta)",
+    /* a number (strtod's NaN payload), no function */
+    "nan(while)+theta",
+    /* a second argument that does not parse is dropped, and sin() has one */
+    "sin(theta,,while(1,1))",
+};
+
+START_TEST(test_bounded_curves)
+{
+    AVExpr *e = NULL;
+
+    ck_assert_msg(ff_polaroverture_curve_parse(&e, bounded[_i], NULL, NULL, 0) == 0,
+                  "'%s' refused", bounded[_i]);
+    ck_assert_ptr_nonnull(e);
+    av_expr_free(e);
 }
 END_TEST
 
@@ -498,6 +652,9 @@ int main(void)
     tcase_add_test(tc, test_codes);
     tcase_add_test(tc, test_tiles);
     tcase_add_test(tc, test_parse_errors);
+    tcase_add_loop_test(tc, test_unbounded_functions, 0, sizeof(unbounded) / sizeof(unbounded[0]));
+    tcase_add_test(tc, test_operation_limit);
+    tcase_add_loop_test(tc, test_bounded_curves, 0, sizeof(bounded) / sizeof(bounded[0]));
     tcase_add_test(tc, test_alloc_limits);
     tcase_add_loop_test(tc, test_area_timing, 0, 4);
     tcase_add_test(tc, test_linear_final_jump);
