@@ -39,6 +39,35 @@ int ff_polaroverture_opencl_supported(enum AVPixelFormat format)
            format == AV_PIX_FMT_P016;
 }
 
+int ff_polaroverture_opencl_two_channel(AVFilterContext *avctx)
+{
+    OpenCLFilterContext *ocf = avctx->priv;
+    cl_image_format *formats;
+    cl_uint nb_formats = 0;
+    int rg8 = 0, rg16 = 0;
+    cl_int cle;
+
+    cle = clGetSupportedImageFormats(ocf->hwctx->context, CL_MEM_READ_WRITE,
+                                     CL_MEM_OBJECT_IMAGE2D, 0, NULL,
+                                     &nb_formats);
+    if (cle != CL_SUCCESS || !nb_formats)
+        return 0;
+    formats = av_malloc_array(nb_formats, sizeof(*formats));
+    if (!formats)
+        return AVERROR(ENOMEM);
+    cle = clGetSupportedImageFormats(ocf->hwctx->context, CL_MEM_READ_WRITE,
+                                     CL_MEM_OBJECT_IMAGE2D, nb_formats,
+                                     formats, NULL);
+    for (cl_uint i = 0; cle == CL_SUCCESS && i < nb_formats; i++) {
+        if (formats[i].image_channel_order != CL_RG)
+            continue;
+        rg8  |= formats[i].image_channel_data_type == CL_UNORM_INT8;
+        rg16 |= formats[i].image_channel_data_type == CL_UNORM_INT16;
+    }
+    av_free(formats);
+    return rg8 && rg16;
+}
+
 int ff_polaroverture_opencl_config(AVFilterContext *avctx, POOpenCL *g,
                                    const PORender *r)
 {

@@ -52,6 +52,13 @@ typedef struct POOpenCL {
 int ff_polaroverture_opencl_supported(enum AVPixelFormat format);
 
 /**
+ * Whether the device of ctx's OpenCL frames has the two-channel (CL_RG)
+ * images of 8 and 16 bits that nv12, p010 and p016 frames need.
+ * @return 1 or 0, or AVERROR(ENOMEM)
+ */
+int ff_polaroverture_opencl_two_channel(AVFilterContext *ctx);
+
+/**
  * Build the kernels and the masks' buffers for frames of r's geometry
  * (after ff_polaroverture_render_config()). ctx's private context starts
  * with its OpenCLFilterContext.

@@ -172,6 +172,14 @@ static int opencl_config_output(AVFilterLink *outlink,
     for (int i = 0; i < 2; i++)
         frames[i] = (const AVHWFramesContext *)
                     ff_filter_link(ctx->inputs[i])->hw_frames_ctx->data;
+    if (outlink->format != AV_PIX_FMT_OPENCL) {
+        av_log(ctx, AV_LOG_ERROR, "The output's frames are OpenCL frames "
+               "but what follows takes %s frames: download them with "
+               "hwdownload (hwdownload,format=%s)\n",
+               av_get_pix_fmt_name(outlink->format),
+               av_get_pix_fmt_name(frames[0]->sw_format));
+        return AVERROR(EINVAL);
+    }
     if (frames[0]->sw_format != frames[1]->sw_format) {
         av_log(ctx, AV_LOG_ERROR, "The main input's OpenCL frames hold %s "
                "but the second input's hold %s: both must hold the same "
@@ -181,10 +189,21 @@ static int opencl_config_output(AVFilterLink *outlink,
         return AVERROR(EINVAL);
     }
     if (!ff_polaroverture_opencl_supported(frames[0]->sw_format)) {
+        int two_channel = ff_polaroverture_opencl_two_channel(ctx);
+
+        if (two_channel < 0)
+            return two_channel;
+        /* without two-channel images, hwupload converts nv12 and p010 to
+         * a format the device has (9.0: p010 to yuv444p10msb): say why */
         av_log(ctx, AV_LOG_ERROR, "OpenCL frames of %s cannot be blended: "
                "the formats are polaroverture's (8- and 16-bit planar YUV, "
-               "with alpha, GBR(A)P, gray), nv12, p010 and p016\n",
-               av_get_pix_fmt_name(frames[0]->sw_format));
+               "with alpha, GBR(A)P, gray)%s\n",
+               av_get_pix_fmt_name(frames[0]->sw_format), two_channel ?
+               ", nv12, p010 and p016" :
+               "; nv12, p010 and p016 need two-channel (CL_RG) images, which "
+               "this OpenCL device has not, so hwupload converts them to a "
+               "format it has: convert to one of polaroverture's before "
+               "hwupload (e.g. format=yuv420p16 for p010)");
         return AVERROR(EINVAL);
     }
     *format = frames[0]->sw_format;
@@ -854,28 +873,34 @@ AVFILTER_DEFINE_CLASS_EXT(polaroverture_opencl, "polaroverture_opencl",
                           polaroverture_options);
 
 /* software formats too, so that software frames get config_input's advice
- * rather than a failed format negotiation */
+ * rather than a failed format negotiation; a list of its own for each link,
+ * so that one input's software frames do not fail the negotiation of the
+ * other input, or of the output to hwdownload */
 static int opencl_query_formats(const AVFilterContext *ctx,
                                 AVFilterFormatsConfig **cfg_in,
                                 AVFilterFormatsConfig **cfg_out)
 {
-    AVFilterFormats *formats = NULL;
-    int ret = ff_polaroverture_render_formats(&formats);
+    int ret;
 
-    if (ret < 0 || (ret = ff_add_format(&formats, AV_PIX_FMT_OPENCL)) < 0 ||
-        (ret = ff_set_common_formats2(ctx, cfg_in, cfg_out, formats)) < 0)
-        return ret;
-#if PO_COLOR_NEGOTIATION
-    /* each link its own color space and range: between inputs that differ,
-     * one for all would need a conversion, which OpenCL frames cannot have
-     * (the output's frames have the main input's) */
     for (int i = 0; i < 3; i++) {
-        AVFilterFormatsConfig *cfg = i < 2 ? cfg_in[i] : cfg_out[0];
+        AVFilterFormatsConfig *cfg = i < 2 ? PO_CFG_IN(ctx, cfg_in, i) :
+                                             PO_CFG_OUT(ctx, cfg_out, 0);
+        AVFilterFormats *formats = NULL;
+
+        /* each call frees the list on failure */
+        if ((ret = ff_polaroverture_render_formats(&formats)) < 0 ||
+            (ret = ff_add_format(&formats, AV_PIX_FMT_OPENCL)) < 0 ||
+            (ret = ff_formats_ref(formats, &cfg->formats)) < 0)
+            return ret;
+#if PO_COLOR_NEGOTIATION
+        /* each link its own color space and range: between inputs that
+         * differ, one for all would need a conversion, which OpenCL frames
+         * cannot have (the output's frames have the main input's) */
         if ((ret = ff_formats_ref(ff_all_color_spaces(), &cfg->color_spaces)) < 0 ||
             (ret = ff_formats_ref(ff_all_color_ranges(), &cfg->color_ranges)) < 0)
             return ret;
-    }
 #endif
+    }
     return 0;
 }
 PO_QUERY_FORMATS_CTX(opencl_query_formats)

@@ -88,6 +88,19 @@ else
         ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
         ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
     fi
+    # hwupload converts p010 to a format of the device's (9.0: yuv444p10msb):
+    # the error says why, and does not offer p010
+    graph="testsrc2=s=96x64:d=0.2,format=p010,hwupload[a];smptehdbars=s=96x64:d=0.2,format=p010,hwupload[b];[a][b]polaroverture_opencl,hwdownload,format=p010"
+    if ff $GPU -filter_complex "$graph" -f framecrc /dev/null 2>p010.log; then
+        ok "p010 without two-channel images: converted on upload to a format that polaroverture_opencl takes"
+    else
+        msg=$(sed -n 's/^\[[^]]* @ [^]]*\] //; /cannot be blended/p' p010.log)
+        fmt=$(echo "$msg" | sed -n 's/^OpenCL frames of \([a-z0-9]*\) cannot.*/\1/p')
+        check_eq "p010 without two-channel images: the error says why" "$msg" \
+            "OpenCL frames of $fmt cannot be blended: the formats are polaroverture's (8- and 16-bit planar YUV, with alpha, GBR(A)P, gray); nv12, p010 and p016 need two-channel (CL_RG) images, which this OpenCL device has not, so hwupload converts them to a format it has: convert to one of polaroverture's before hwupload (e.g. format=yuv420p16 for p010)"
+        check "p010 without two-channel images: the frames' format, converted ($fmt)" \
+            test -n "$fmt" -a "$fmt" != p010le
+    fi
 fi
 
 # --- errors
@@ -101,6 +114,32 @@ rc=$?
 check "OpenCL frames of two formats: a clean error (exit status $rc)" failed_cleanly "$rc"
 check "OpenCL frames of two formats: the error names both" sh -c 'echo "$0" | grep -q "$1"' "$out" \
     "The main input's OpenCL frames hold yuv420p but the second input's hold yuv444p: both must hold the same format (a format filter before hwupload)"
+# refused NAME GRAPH MESSAGE: GRAPH, with the device, fails cleanly, and
+# one line of the log is MESSAGE (after its "[filter @ address] ")
+refused() {
+    ff $GPU -filter_complex "$2" -f framecrc /dev/null 2>refused.log
+    rc=$?
+    check "$1: a clean error (exit status $rc)" failed_cleanly "$rc"
+    if sed 's/^\[[^]]* @ [^]]*\] //' refused.log | grep -qxF "$3"; then
+        ok "$1: the error says what to do"
+    else
+        notok "$1: the error says \"$3\""
+        head -n 3 refused.log | sed 's/^/#   /'
+    fi
+}
+sw=yuv420p,hwupload
+refused "software frames before hwdownload" \
+    "testsrc2=s=96x64:d=0.2[a];smptehdbars=s=96x64:d=0.2[b];[a][b]polaroverture_opencl,hwdownload,format=yuv420p" \
+    "The main input has yuv420p frames, not OpenCL frames: upload them to an OpenCL device with hwupload (with $GPU)"
+refused "only the second input uploaded" \
+    "testsrc2=s=96x64:d=0.2,format=yuv420p[a];smptehdbars=s=96x64:d=0.2,format=$sw[b];[a][b]polaroverture_opencl,hwdownload,format=yuv420p" \
+    "The main input has yuv420p frames, not OpenCL frames: upload them to an OpenCL device with hwupload (with $GPU)"
+refused "only the main input uploaded" \
+    "testsrc2=s=96x64:d=0.2,format=$sw[a];smptehdbars=s=96x64:d=0.2,format=yuv420p[b];[a][b]polaroverture_opencl,hwdownload,format=yuv420p" \
+    "The second input has yuv420p frames, not OpenCL frames: upload them to an OpenCL device with hwupload (with $GPU)"
+refused "a software filter after it, no hwdownload" \
+    "testsrc2=s=96x64:d=0.2,format=$sw[a];smptehdbars=s=96x64:d=0.2,format=$sw[b];[a][b]polaroverture_opencl,format=yuv420p" \
+    "The output's frames are OpenCL frames but what follows takes yuv420p frames: download them with hwdownload (hwdownload,format=yuv420p)"
 out=$(ff -filter_complex "testsrc2=s=96x64:d=0.2,format=yuv420p,hwupload[a];smptehdbars=s=96x64:d=0.2,format=yuv420p,hwupload[b];[a][b]polaroverture_opencl" -f framecrc /dev/null 2>&1)
 rc=$?
 check "no OpenCL device: a clean error (exit status $rc)" failed_cleanly "$rc"
