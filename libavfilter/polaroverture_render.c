@@ -23,6 +23,8 @@
 #include <string.h>
 
 #include "libavutil/avconfig.h"
+#include "libavutil/avstring.h"
+#include "libavutil/bprint.h"
 #include "libavutil/common.h"
 #include "libavutil/mathematics.h"
 #include "libavutil/mem.h"
@@ -796,6 +798,40 @@ static int check_geometry(AVFilterContext *ctx, PORender *r,
     return ret;
 }
 
+/** What an option takes, for the reply to a value av_opt refused. */
+static void describe_option(AVFilterContext *ctx, const char *name, char *why,
+                            int why_len)
+{
+    const AVOption *o = av_opt_find(ctx->priv, name, NULL, 0, 0), *c = NULL;
+    AVBPrint bp;
+    const char *sep = "";
+
+    if (!o)
+        return;
+    av_bprint_init_for_buffer(&bp, why, why_len);
+    av_bprintf(&bp, "%s takes ", name);
+    if (o->type == AV_OPT_TYPE_BOOL) {
+        av_bprintf(&bp, "0 or 1");
+    } else if (o->unit) {
+        av_bprintf(&bp, "one of ");
+        while ((c = av_opt_next(ctx->priv, c)))
+            if (c->type == AV_OPT_TYPE_CONST && c->unit &&
+                !strcmp(c->unit, o->unit)) {
+                av_bprintf(&bp, "%s%s", sep, c->name);
+                sep = ", ";
+            }
+    } else {
+        av_bprintf(&bp, "a number from %g to %g", o->min, o->max);
+    }
+}
+
+/* the reason of a refusal to the reply of a command, as to the log */
+static void reply(char *res, int res_len, const char *why)
+{
+    if (res && res_len > 0 && *why)
+        av_strlcpy(res, why, res_len);
+}
+
 int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
                                     const char *own, const char *cmd,
                                     const char *args, char *res, int res_len,
@@ -804,29 +840,35 @@ int ff_polaroverture_render_command(AVFilterContext *ctx, PORender *r,
     static const char *const commands[] = {
         "curve", "x0", "y0", "reach", "softness", "easing", "invert", "spin"
     };
-    char *previous = NULL;
+    char *previous = NULL, why[512] = "";
     int ret, i;
 
     for (i = 0; i < FF_ARRAY_ELEMS(commands) && strcmp(cmd, commands[i]); i++)
         ;
     if (i == FF_ARRAY_ELEMS(commands)) {
-        av_log(ctx, AV_LOG_ERROR, "Command '%s %.*s%s' refused: %s; the "
-               "commands are %s" PO_RENDER_COMMANDS "\n", cmd,
-               PO_SHOWN(args ? args : ""),
-               av_opt_find(ctx->priv, cmd, NULL, 0, 0) ? "this option cannot "
-               "change at run time" : "no such command", own);
+        snprintf(why, sizeof(why), "%s; the commands are %s"
+                 PO_RENDER_COMMANDS, av_opt_find(ctx->priv, cmd, NULL, 0, 0) ?
+                 "this option cannot change at run time" : "no such command",
+                 own);
+        av_log(ctx, AV_LOG_ERROR, "Command '%s %.*s%s' refused: %s\n", cmd,
+               PO_SHOWN(args ? args : ""), why);
+        reply(res, res_len, why);
         return AVERROR(ENOSYS);
     }
     if ((ret = av_opt_get(ctx->priv, cmd, 0, (uint8_t **)&previous)) < 0)
         return ret;
     ret = ff_filter_process_command(ctx, cmd, args, res, res_len, flags);
-    if (ret >= 0 && changes_geometry(cmd) &&
-        (ret = check_geometry(ctx, r, cmd, NULL, 0)) < 0)
+    if (ret < 0 && ret != AVERROR(ENOMEM))
+        describe_option(ctx, cmd, why, sizeof(why));
+    else if (ret >= 0 && changes_geometry(cmd) &&
+             (ret = check_geometry(ctx, r, cmd, why, sizeof(why))) < 0)
         av_opt_set(ctx->priv, cmd, previous, 0);
     av_free(previous);
-    if (ret < 0)
+    if (ret < 0) {
         av_log(ctx, AV_LOG_ERROR,
                "Command '%s %.*s%s' refused (%s); the previous value is kept\n",
                cmd, PO_SHOWN(args ? args : ""), av_err2str(ret));
+        reply(res, res_len, why);
+    }
     return ret;
 }

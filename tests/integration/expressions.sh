@@ -2,7 +2,8 @@
 # spelled: FFmpeg's parser takes any text from a function's name to the next
 # '(' for that function (while.(1,1) is while(1,1)). Every filter refuses
 # them in curve, x0 and y0, as options and as commands, at once and saying
-# why; a refused command leaves the running mix as it was.
+# why; a refused command leaves the running mix as it was; a zmq client is
+# told the reason of a refusal, not only its number.
 . "$TOP/tests/integration/lib.sh"
 
 cd "$WORK" || exit 1
@@ -101,6 +102,43 @@ refused_commands "polarswitch, during a switch (the mix and its shape)" \
 Command 'x0 while(1,1)' refused (Invalid argument); the previous value is kept
 Invalid curve 'root.(root.(root.(theta-1e9,9),9),9)': root() is not allowed in a curve, whose $SAMPLES samples must take a bounded time
 Command 'curve root.(root.(root.(theta-1e9,9),9),9)' refused (Invalid argument); the previous value is kept"
+
+# --- zmq: a running mix answers refused commands with the reason, and
+# goes on answering
+if ! "$FFMPEG" -hide_banner -filters 2>/dev/null | grep -q " zmq " || [ ! -x "$BUILD/bin/zmqsend" ]; then
+    ok "zmq replies # SKIP: this build has no zmq filter or no zmqsend"
+else
+    port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    mixer=
+    stop_mixer() { [ -z "$mixer" ] || kill "$mixer" 2>/dev/null; wait 2>/dev/null; }
+    trap stop_mixer EXIT
+    timeout -k 1 25 "$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
+        "testsrc2=s=$S:r=25:d=20[a];smptehdbars=s=$S:r=25:d=20[b];[a][b]polarswitch=duration=0.4,realtime,zmq=b=tcp\\\\://127.0.0.1\\\\:$port" \
+        -f null - 2>zmq.log &
+    mixer=$!
+    zmq() { echo "polarswitch $1" | timeout 10 "$BUILD/bin/zmqsend" -b "tcp://127.0.0.1:$port" 2>&1 | tr '\n' '|'; }
+    for cmd in "softness 7|34 Numerical result out of range|softness takes a number from 0 to 1" \
+               "easing fast|22 Invalid argument|easing takes one of linear, in, out, inout" \
+               "curve sin(|22 Invalid argument|Invalid curve 'sin(': expected a preset (cos, sin2, cos2, cossin, cosec3, circle, cardioid, rose3, rose4, lemniscate) or an expression in theta, W and H" \
+               "x0 while.(1,1)|22 Invalid argument|Invalid x0 'while.(1,1)': while() is not allowed in x0, whose evaluation must take a bounded time" \
+               "switch 1|0 Success"; do
+        check_eq "zmqsend '${cmd%%|*}': the reply" "$(zmq "${cmd%%|*}")" "${cmd#*|}|"
+    done
+    # (polarswitch's own commands come first: the shaping ones are the same in
+    # every filter)
+    reply=$(zmq "speed 2")
+    check "zmqsend 'speed 2': the reply says there is no such command, and which are ($reply)" \
+        sh -c 'case $0 in "38 Function not implemented|no such command; the commands are switch, cut, "*"curve, x0, y0, reach, softness, easing, invert, spin|") ;; *) exit 1 ;; esac' "$reply"
+    stop_mixer
+    mixer=
+    for l in "Command 'softness 7' refused (Numerical result out of range); the previous value is kept" \
+             "Command 'curve sin(' refused (Invalid argument); the previous value is kept" \
+             "Command 'x0 while.(1,1)' refused (Invalid argument); the previous value is kept"; do
+        check "zmq: logged: $l" sh -c 'sed "s/^\[[^]]*\] //" "$0" | grep -qxF "$1"' zmq.log "$l"
+    done
+    check "zmq: logged: Command 'speed 2' refused: no such command; ..." \
+        grep -q "\] Command 'speed 2' refused: no such command; the commands are switch, cut, .*curve, x0, y0, reach, softness, easing, invert, spin$" zmq.log
+fi
 
 # --- the slideshow checks its curves with the filter: refused at once too
 printf 'P6 16 16 255\n' > a.ppm && head -c 768 /dev/zero >> a.ppm
