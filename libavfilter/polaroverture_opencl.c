@@ -138,6 +138,8 @@ static int upload_codes(AVFilterContext *avctx, POOpenCL *g, const PORender *r)
     return 0;
 
 fail:
+    /* the writes already enqueued may still read the host copy */
+    clFinish(g->queue);
     return err;
 }
 
@@ -226,6 +228,8 @@ int ff_polaroverture_opencl_frame(AVFilterContext *avctx, POOpenCL *g,
     return 0;
 
 fail:
+    /* the kernels already enqueued may still use the frames */
+    clFinish(g->queue);
     av_frame_free(&frame);
     return err;
 }
@@ -276,6 +280,8 @@ int ff_polaroverture_opencl_adopt(AVFilterContext *avctx, POOpenCL *g,
     return 0;
 
 fail:
+    /* the copies already enqueued may still use the frames */
+    clFinish(g->queue);
     av_frame_free(&copy);
     return err;
 }

@@ -148,6 +148,31 @@ check "no OpenCL device: the error asks for a device" sh -c 'echo "$0" | grep -q
 
 [ -z "${OPENCL_DOC_LINES-}" ] || return 0
 
+# --- an OpenCL call that fails mid-frame (tests/integration/opencl_fail.c,
+# preloaded: not under Oclgrind, which preloads its own): the error names
+# it, and the filter finishes its queue, whose commands may still use the
+# frames it frees, before anything else is done with it
+if cc -O2 -shared -fPIC -o opencl_fail.so "$TOP/tests/integration/opencl_fail.c" -ldl; then
+    # failing NAME CALL MESSAGE: the second call of CALL fails
+    failing() {
+        rm -f cl.log
+        env LD_PRELOAD="$WORK/opencl_fail.so" PO_CL_FAIL="$2 2" PO_CL_LOG="$WORK/cl.log" \
+            ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0" \
+            timeout 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error $GPU -filter_complex "testsrc2=s=96x64:r=25:d=1,format=$sw[a];smptehdbars=s=96x64:r=25:d=1,format=$sw[b];[a][b]polaroverture_opencl=offset=0.2:duration=0.2,hwdownload,format=yuv420p" \
+            -f framecrc /dev/null 2>failing.log
+        rc=$?
+        check "$1 fails: a clean error (exit status $rc)" failed_cleanly "$rc"
+        check_eq "$1 fails: the error" \
+            "$(sed -n 's/^\[Parsed_polaroverture_opencl[^]]*\] //p' failing.log | head -n 1)" "$3"
+        check_eq "$1 fails: the queue finished, then released" "$(cat cl.log 2>/dev/null | tr '\n' ' ')" "fail finish release "
+    }
+    failing "the kernel of a plane" clEnqueueNDRangeKernel "Failed to enqueue the kernel for plane 1: -5."
+    failing "the copy of a plane of the second input" clEnqueueCopyImage "Failed to copy plane 1: -5."
+    failing "the upload of the masks" clEnqueueWriteBuffer "Failed to upload the masks: -5."
+else
+    notok "tests/integration/opencl_fail.c compiles (the OpenCL headers)"
+fi
+
 # --- doc/opencl.md's lines: the upload one gives the CPU filter's frames;
 # the VAAPI and NVIDIA ones run where there is such a device, and where
 # there is none, a build with the hardware paths names the device missing
