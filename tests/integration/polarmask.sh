@@ -55,3 +55,13 @@ from_a=$(rawstat diff16 wipe-mask.raw only-a.raw $frame_bytes | sed -n 51p)
 from_b=$(rawstat diff16 wipe-mask.raw only-b.raw $frame_bytes | sed -n 51p)
 check "maskedmerge by the map: half-way, a mix of A and B (samples not A: $from_a, not B: $from_b)" \
     test "$from_a" -ge 15000 -a "$from_b" -ge 15000
+
+# duration: any negative one is no end, as the help says (d=-1 was "out of
+# range", the range starting at -1 us); a positive one ends the output
+help=$("$FFMPEG" -hide_banner -h filter=polarmask 2>&1 | sed -n 's/^ *d  *<duration>  *[^ ]* //p')
+check_eq "the help of d: any negative is no end" "$help" "length of the output; negative (the default): no end (default -0.000001)"
+for d in -1 -0.5 -3600; do
+    n=$(ff -f lavfi -i "polarmask=s=32x24:d=$d" -frames:v 30 -f framecrc - 2>&1 | grep -c '^0,')
+    check_eq "d=$d: no end (30 frames of 30 asked for)" "$n" 30
+done
+check_eq "d=0.2: 5 frames at 25 fps" "$(ff -f lavfi -i polarmask=s=32x24:d=0.2 -f framecrc - | grep -c '^0,')" 5
