@@ -10,7 +10,7 @@
 . "$TOP/tests/integration/lib.sh"
 
 if ! "$FFMPEG" -hide_banner -h full 2>/dev/null | grep -q '^-live_input '; then
-    ok "a stalled live input holds back no other # SKIP: this ffmpeg has no -live_input (patches/ffmpeg-8.0+/fftools-live-input.patch)"
+    ok "a stalled live input holds back no other # SKIP: this ffmpeg has no -live_input (patches/*/fftools-live-input.patch: 7.1 and 8.0+)"
     exit 0
 fi
 cd "$WORK" || exit 1
