@@ -1,7 +1,8 @@
 /*
  * libFuzzer target: the bytes choose a pixel format, frame sizes (1x1 and odd
- * ones included), frame counts, time bases, an option string (with a curve
- * expression made of the input) and runtime commands; a two-source graph with
+ * ones included), frame counts, time bases, options (curve, x0 and y0
+ * expressions of a grammar, expression()) and runtime commands (those
+ * expressions too); a two-source graph with
  * polaroverture then runs to its end. Inputs that start with 0xFF are a
  * polarswitch graph instead (fuzz_polarswitch()). Anything but a clean success or a clean
  * error is a finding: the sanitizers report memory errors and UB, libFuzzer
@@ -19,6 +20,7 @@
 #include "libavutil/channel_layout.h"
 #include "libavutil/frame.h"
 #include "libavutil/log.h"
+#include "libavutil/opt.h"
 #include "libavutil/pixdesc.h"
 #include "libavutil/samplefmt.h"
 
@@ -51,28 +53,102 @@ static const char *const kinds[]    = { "polar", "fade" };
 static const char *const centres[]  = { "(W-1)/2", "0", "W", "-W", "H*3", "0/0", "1/0", "W/3" };
 static const AVRational tbs[]       = { { 1, 25 }, { 1, 1000 }, { 1, 90000 }, { 1001, 30000 } };
 
-/* printable text for a curve expression, mostly of the right words */
-static void expression(Input *in, char *out, int size)
+static void put(char *out, int size, int *len, const char *s)
 {
-    static const char *const atoms[] = { "theta", "W", "H", "PI", "sin(", "cos(", "tan(",
-        "abs(", "sqrt(", "max(", "1", "2", "0.5", "3", "+", "-", "*", "/", ")", ",", "^", "(" };
-    int n = byte(in) % 12, len = 0;
+    int n = strlen(s);
 
-    out[0] = 0;
-    for (int i = 0; i < n; i++) {
-        const char *a = atoms[byte(in) % FF_ARRAY_ELEMS(atoms)];
-        if (len + (int)strlen(a) >= size)
-            break;
-        len += snprintf(out + len, size - len, "%s", a);
+    if (*len + n < size) {
+        memcpy(out + *len, s, n + 1);
+        *len += n;
     }
 }
 
-/* a start point: a usual one, or any double, from its bits (the filter
- * refuses NaN and infinities cleanly) */
+/* a node of expression(), at most depth levels deep */
+static void expression_node(Input *in, char *out, int size, int *len, int depth)
+{
+    static const char *const atoms[] = { "theta", "W", "H", "PI", "1", "2", "0.5", "1e9",
+        "-3dB", "0x1f", "nan(while)", "while", "x", "" };
+    /* while(), taylor(), root(), gcd() and print() the filters refuse, the
+     * others they take (clip() evaluates its first argument twice) */
+    static const char *const names[] = { "while", "taylor", "root", "gcd", "print", "clip",
+        "sin", "cos", "tan", "max", "if", "st", "ld", "sqrt", "abs", "pow", "lerp", "foo", "" };
+    /* what the parser skips between a name and '(' */
+    static const char *const junk[] = { "", "", "", ".", "~", "+", " ", "..", "=", "sin.", ",", ")" };
+    static const char *const ops[] = { "+", "-", "*", "/", "^", ";", "," };
+    static const char *const nests[] = { "root.(", "taylor~(", "while+(", "root(", "clip(" };
+    int n;
+
+    switch (depth > 0 ? byte(in) % 8 : 0) {
+    case 0:
+        put(out, size, len, atoms[byte(in) % FF_ARRAY_ELEMS(atoms)]);
+        break;
+    case 1: case 2:
+        put(out, size, len, names[byte(in) % FF_ARRAY_ELEMS(names)]);
+        put(out, size, len, junk[byte(in) % FF_ARRAY_ELEMS(junk)]);
+        put(out, size, len, "(");
+        n = 1 + byte(in) % 3;
+        for (int i = 0; i < n; i++) {
+            if (i)
+                put(out, size, len, ",");
+            if (byte(in) % 8)
+                expression_node(in, out, size, len, depth - 1);
+        }
+        put(out, size, len, byte(in) % 16 ? ")" : "");
+        break;
+    case 3:
+        expression_node(in, out, size, len, depth - 1);
+        put(out, size, len, ops[byte(in) % FF_ARRAY_ELEMS(ops)]);
+        expression_node(in, out, size, len, depth - 1);
+        break;
+    case 4:
+        put(out, size, len, byte(in) & 1 ? "-" : "(");
+        expression_node(in, out, size, len, depth - 1);
+        put(out, size, len, byte(in) % 8 ? ")" : "");
+        break;
+    case 5:
+        /* a chain about the limit of operations */
+        put(out, size, len, "theta");
+        n = 28 + byte(in) % 8;
+        for (int i = 0; i < n; i++)
+            put(out, size, len, byte(in) & 1 ? "+1" : "*W");
+        break;
+    default:
+        /* the same function nested */
+        n = 1 + byte(in) % 6;
+        for (int i = 0, k = byte(in) % FF_ARRAY_ELEMS(nests); i < n; i++)
+            put(out, size, len, nests[k]);
+        expression_node(in, out, size, len, depth - 1);
+        for (int i = 0; i < n; i++)
+            put(out, size, len, byte(in) & 1 ? ",9)" : ",0,1)");
+    }
+}
+
+/*
+ * An expression for curve, x0 or y0, from a grammar of the spellings
+ * FFmpeg's parser takes: a function's name, any text, then '('
+ * (while.(1,1) is while(1,1)); nested root(), taylor(), while() and
+ * clip(); chains about the limit of operations; missing and dropped
+ * arguments. Whatever it makes, the filters refuse or evaluate in a
+ * bounded time: a hang is a finding (libFuzzer's -timeout).
+ */
+static void expression(Input *in, char *out, int size)
+{
+    int len = 0;
+
+    out[0] = 0;
+    expression_node(in, out, size, &len, 1 + byte(in) % 5);
+}
+
+/* a start point: a usual one, any double, from its bits (the filter
+ * refuses NaN and infinities cleanly), or an expression() */
 static void centre(Input *in, char *out, int size)
 {
     union { uint64_t u; double d; } v = { 0 };
 
+    if (byte(in) % 8 == 0) {
+        expression(in, out, size);
+        return;
+    }
     if (byte(in) % 4) {
         snprintf(out, size, "%s", centres[byte(in) % FF_ARRAY_ELEMS(centres)]);
         return;
@@ -125,7 +201,7 @@ static int fuzz_polarswitch(Input *in)
     int n = 2 + byte(in) % 3, audio = byte(in) & 1, w = 1 + byte(in) % 24, h = 1 + byte(in) % 24;
     int ended[4] = { 0 }, count[4] = { 0 }, acount[4] = { 0 };
     enum AVSampleFormat afmt = byte(in) & 1 ? AV_SAMPLE_FMT_S16 : AV_SAMPLE_FMT_FLTP;
-    char args[256];
+    char args[256], expr[1024];
     AVFrame *frame = NULL;
 
     if (!graph)
@@ -168,7 +244,14 @@ static int fuzz_polarswitch(Input *in)
             ended[i] = 1;
         } else if (op < 3) {
             int c = byte(in) % FF_ARRAY_ELEMS(cmds);
-            avfilter_graph_send_command(graph, "ps", cmds[c][0], cmds[c][1], NULL, 0, 0);
+
+            if (byte(in) % 4) {
+                avfilter_graph_send_command(graph, "ps", cmds[c][0], cmds[c][1], NULL, 0, 0);
+            } else {
+                expression(in, expr, sizeof(expr));
+                avfilter_graph_send_command(graph, "ps", (const char *[]){ "curve", "x0", "y0" }[c % 3],
+                                            expr, NULL, 0, 0);
+            }
         } else if (!ended[i]) {
             /* now and then a frame out of order or of another size */
             frame->format = AV_PIX_FMT_YUV420P;
@@ -235,7 +318,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     AVRational tb[2] = { tbs[byte(&in) % 4], tbs[byte(&in) % 4] };
     int step[2] = { 1 + byte(&in) % 3, 1 + byte(&in) % 3 };
     int64_t jump[2] = { 0, 0 };     /* timestamp discontinuities so far */
-    char expr[128], opts[512], args[128], x0[32], y0[32];
+    char expr[1024], opts[512], args[128], x0[1024], y0[1024];
     AVFrame *frame = NULL;
     int ret;
 
@@ -253,11 +336,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     expression(&in, expr, sizeof(expr));
     centre(&in, x0, sizeof(x0));
     centre(&in, y0, sizeof(y0));
+    if (!(byte(&in) & 1))
+        snprintf(expr, sizeof(expr), "%s", curves[byte(&in) % FF_ARRAY_ELEMS(curves)]);
+    /* the expressions as they are, with no option string syntax around them */
     snprintf(opts, sizeof(opts),
-             "curve=%s:x0=%s:y0=%s:duration=%d:offset=%d:reach=%g:timing=%s:softness=%g:"
+             "duration=%d:offset=%d:reach=%g:timing=%s:softness=%g:"
              "easing=%s:invert=%d:angle=%s:spin=%g:transition=%s:align=%s",
-             byte(&in) & 1 ? expr : curves[byte(&in) % FF_ARRAY_ELEMS(curves)],
-             x0, y0,
              (int)(byte(&in) % 5) * 40000, (int)(byte(&in) % 4) * 40000 - (byte(&in) % 7 == 0) * 1040000,
              (1 + byte(&in) % 40) / 10.0, timings[byte(&in) % 3], (byte(&in) % 12) / 10.0,
              easings[byte(&in) % 4], byte(&in) & 1, angles[byte(&in) & 1],
@@ -275,7 +359,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                      NULL, NULL, graph) < 0)
         goto end;
     if (!(po = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("polaroverture"), "po")) ||
-        avfilter_init_str(po, opts) < 0 ||
+        av_opt_set(po->priv, "curve", expr, 0) < 0 || av_opt_set(po->priv, "x0", x0, 0) < 0 ||
+        av_opt_set(po->priv, "y0", y0, 0) < 0 || avfilter_init_str(po, opts) < 0 ||
         avfilter_link(src[0], 0, po, 0) < 0 || avfilter_link(src[1], 0, po, 1) < 0 ||
         avfilter_link(po, 0, sink, 0) < 0 ||
         avfilter_graph_config(graph, NULL) < 0)
@@ -313,7 +398,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 { "easing", "inout" }, { "start", "" }, { "reach", "0.1" }, { "invert", "1" },
                 { "x0", "1e35" }, { "y0", "-3e38" }, { "x0", "1.7e308" } };
             int c = byte(&in) % FF_ARRAY_ELEMS(cmds);
-            avfilter_graph_send_command(graph, "po", cmds[c][0], cmds[c][1], NULL, 0, 0);
+
+            if (byte(&in) % 4) {
+                avfilter_graph_send_command(graph, "po", cmds[c][0], cmds[c][1], NULL, 0, 0);
+            } else {
+                expression(&in, expr, sizeof(expr));
+                avfilter_graph_send_command(graph, "po", (const char *[]){ "curve", "x0", "y0" }[c % 3],
+                                            expr, NULL, 0, 0);
+            }
         }
         while ((ret = av_buffersink_get_frame(sink, frame)) >= 0)
             av_frame_unref(frame);
