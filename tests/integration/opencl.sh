@@ -88,18 +88,20 @@ else
         ok "nv12 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
         ok "p010 # SKIP: this OpenCL device has no two-channel (CL_RG) images"
     fi
-    # hwupload converts p010 to a format of the device's (9.0: yuv444p10msb):
-    # the error says why, and does not offer p010
-    graph="testsrc2=s=96x64:d=0.2,format=p010,hwupload[a];smptehdbars=s=96x64:d=0.2,format=p010,hwupload[b];[a][b]polaroverture_opencl,hwdownload,format=p010"
-    if ff $GPU -filter_complex "$graph" -f framecrc /dev/null 2>p010.log; then
-        ok "p010 without two-channel images: converted on upload to a format that polaroverture_opencl takes"
+    # hwupload converts p010 to a format the device has (5.1: yuv420p16,
+    # 9.0: yuv444p10msb): polaroverture_opencl takes it, or the error says
+    # why, and does not offer p010
+    graph="testsrc2=s=96x64:d=0.2,format=p010,hwupload[a];smptehdbars=s=96x64:d=0.2,format=p010,hwupload[b];[a][b]polaroverture_opencl,hwdownload"
+    ff -v verbose $GPU -filter_complex "$graph" -f null - >p010-verbose.log 2>&1
+    fmt=$(sed -n 's/.* fmt:p010le .* -> .* fmt:\([a-z0-9]*\) .*/\1/p' p010-verbose.log | head -n 1)
+    if [ -z "$fmt" ]; then
+        notok "p010 without two-channel images: the format hwupload converts it to"
+    elif ff $GPU -filter_complex "$graph,format=$fmt" -f framecrc /dev/null 2>p010.log; then
+        ok "p010 without two-channel images: converted on upload to $fmt, which polaroverture_opencl takes"
     else
-        msg=$(sed -n 's/^\[[^]]* @ [^]]*\] //; /cannot be blended/p' p010.log)
-        fmt=$(echo "$msg" | sed -n 's/^OpenCL frames of \([a-z0-9]*\) cannot.*/\1/p')
-        check_eq "p010 without two-channel images: the error says why" "$msg" \
+        check_eq "p010 without two-channel images: the error says why" \
+            "$(sed -n 's/^\[[^]]* @ [^]]*\] //; /cannot be blended/p' p010.log)" \
             "OpenCL frames of $fmt cannot be blended: the formats are polaroverture's (8- and 16-bit planar YUV, with alpha, GBR(A)P, gray); nv12, p010 and p016 need two-channel (CL_RG) images, which this OpenCL device has not, so hwupload converts them to a format it has: convert to one of polaroverture's before hwupload (e.g. format=yuv420p16 for p010)"
-        check "p010 without two-channel images: the frames' format, converted ($fmt)" \
-            test -n "$fmt" -a "$fmt" != p010le
     fi
 fi
 
@@ -161,7 +163,13 @@ if cc -O2 -shared -fPIC -o opencl_fail.so "$TOP/tests/integration/opencl_fail.c"
             timeout 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error $GPU -filter_complex "testsrc2=s=96x64:r=25:d=1,format=$sw[a];smptehdbars=s=96x64:r=25:d=1,format=$sw[b];[a][b]polaroverture_opencl=offset=0.2:duration=0.2,hwdownload,format=yuv420p" \
             -f framecrc /dev/null 2>failing.log
         rc=$?
-        check "$1 fails: a clean error (exit status $rc)" failed_cleanly "$rc"
+        # (the system's ffmpeg, 5.1, ends with status 0 after an error
+        # while filtering)
+        if [ -n "${DROP_IN-}" ] && [ "$rc" -eq 0 ]; then
+            ok "$1 fails: ffmpeg ends (exit status 0, as 5.1's does)"
+        else
+            check "$1 fails: a clean error (exit status $rc)" failed_cleanly "$rc"
+        fi
         check_eq "$1 fails: the error" \
             "$(sed -n 's/^\[Parsed_polaroverture_opencl[^]]*\] //p' failing.log | head -n 1)" "$3"
         check_eq "$1 fails: the queue finished, then released" "$(cat cl.log 2>/dev/null | tr '\n' ' ')" "fail finish release "
