@@ -86,6 +86,18 @@ typedef struct PSInput {
     int64_t offset;             ///< from its times to the output's
     int refused;                ///< its last frame could not be shown
     int64_t arrival;            ///< av_gettime_relative() of its last frame
+    /**
+     * the time it has sent frames for: the sum of its frames' steps, a gap
+     * counting for two at the most
+     */
+    int64_t active;
+    /**
+     * each input's active at this one's last frame, or at its first after
+     * that: how long the others have sent frames since
+     */
+    int64_t seen_at[MAX_INPUTS];
+    int was_lost;               ///< lost since its last frame
+    int64_t back_active;        ///< active at its first frame after that
     int ended;                  ///< its video has ended and is drained
     int status;                 ///< with this status
     int64_t status_pts;
@@ -115,11 +127,17 @@ typedef struct PolarSwitchContext {
     int audio;
     int map;
     int64_t duration;           ///< microseconds
+    int64_t timeout;            ///< microseconds, 0: never lost
+    int fallback;               ///< the input taken when the shown is lost
+    int autoreturn;
     PORender render;            ///< the shaping options, masks and kernels
 
     PSInput in[MAX_INPUTS];
     AVRational tb;              ///< the video output's
     int64_t duration_pts;
+    int64_t timeout_pts;
+    int lost_shown;             ///< the shown input is lost: its frame held
+    int return_to;              ///< the lost input autoreturn goes back to
     AVRational progress_step;
     int shown;                  ///< on show (the outgoing one in a transition)
     int incoming;               ///< the input a transition goes to, or -1
@@ -178,6 +196,15 @@ static const AVOption polarswitch_options[] = {
       OFFSET(audio), AV_OPT_TYPE_BOOL, { .i64 = 0 }, 0, 1, AFLAGS },
     { "map", "the input shown first",
       OFFSET(map), AV_OPT_TYPE_INT, { .i64 = 0 }, 0, MAX_INPUTS - 1, FLAGS },
+    { "fallback", "the input shown when the shown one is lost (-1: none)",
+      OFFSET(fallback), AV_OPT_TYPE_INT, { .i64 = -1 }, -1, MAX_INPUTS - 1, FLAGS },
+    { "timeout", "how long an input may send no frame while another does "
+                 "before it is lost (0: never)",
+      OFFSET(timeout), AV_OPT_TYPE_DURATION, { .i64 = 1000000 }, 0,
+      INT64_C(3600000000), FLAGS },
+    { "autoreturn", "switch back to a lost input once it has sent frames "
+                    "for the timeout again",
+      OFFSET(autoreturn), AV_OPT_TYPE_BOOL, { .i64 = 0 }, 0, 1, FLAGS },
     PO_RENDER_CENTER_OPTIONS(PolarSwitchContext, TFLAGS),
     PO_DURATION_OPTION(OFFSET(duration), FLAGS),
     PO_RENDER_SHAPE_OPTIONS(PolarSwitchContext, FLAGS, TFLAGS),
@@ -277,6 +304,9 @@ static int config_video(AVFilterLink *outlink)
     if (ret < 0)
         return ret;
     s->progress_step = ff_polaroverture_progress_step(s->duration, s->tb);
+    if ((ret = ff_polaroverture_ticks(ctx, "timeout", s->timeout, s->tb,
+                                      &s->timeout_pts)) < 0)
+        return ret;
     return ff_polaroverture_ticks(ctx, "duration", s->duration, s->tb,
                                   &s->duration_pts);
 }
@@ -336,6 +366,11 @@ static av_cold int init(AVFilterContext *ctx)
                "%d\n", s->map, s->nb_inputs - 1);
         return AVERROR(EINVAL);
     }
+    if (s->fallback >= s->nb_inputs) {
+        av_log(ctx, AV_LOG_ERROR, "Invalid fallback %d: there are inputs 0 "
+               "to %d (-1: none)\n", s->fallback, s->nb_inputs - 1);
+        return AVERROR(EINVAL);
+    }
     for (int i = 0; i < s->nb_inputs; i++) {
         AVFilterPad pad = { .type = AVMEDIA_TYPE_VIDEO };
 
@@ -350,6 +385,9 @@ static av_cold int init(AVFilterContext *ctx)
         }
         snprintf(s->in[i].name, sizeof(s->in[i].name), "%d", i);
         s->in[i].a_pos = AV_NOPTS_VALUE;
+        s->in[i].back_active = AV_NOPTS_VALUE;
+        for (int j = 0; j < MAX_INPUTS; j++)
+            s->in[i].seen_at[j] = AV_NOPTS_VALUE;
         s->in[i].g0 = s->in[i].g1 = i == s->map;
     }
     {
@@ -368,6 +406,7 @@ static av_cold int init(AVFilterContext *ctx)
     s->incoming = -1;
     s->cut_to = s->switch_to = -1;
     s->preview = (s->map + 1) % s->nb_inputs;
+    s->return_to = -1;
     s->start = AV_NOPTS_VALUE;
     s->last_out = AV_NOPTS_VALUE;
     s->a_next = AV_NOPTS_VALUE;
@@ -446,6 +485,71 @@ static int64_t duration_of(PolarSwitchContext *s, int i, const AVFrame *frame)
     return PO_DURATION(frame) > 0 ? PO_DURATION(frame) : frame_step(s, i);
 }
 
+/** Whether input i has ended: its status taken and no frame left. */
+static int input_ended(const PolarSwitchContext *s, int i)
+{
+    return s->in[i].status && !ff_inlink_queued_frames(s->in[i].v.link);
+}
+
+/**
+ * Input i's frame was taken: from here its silence is measured by how far
+ * the others go; for the others that waited for it, from here on too.
+ */
+static void note_arrival(PolarSwitchContext *s, int i, int64_t prev_pts)
+{
+    PSInput *in = &s->in[i];
+
+    in->arrival = av_gettime_relative();
+    if (prev_pts != AV_NOPTS_VALUE)
+        in->active += FFMIN(in->v.last_pts - prev_pts, 2 * frame_step(s, i));
+    for (int j = 0; j < s->nb_inputs; j++) {
+        in->seen_at[j] = s->in[j].v.last_pts == AV_NOPTS_VALUE ? AV_NOPTS_VALUE :
+                         s->in[j].active;
+        if (s->in[j].seen_at[i] == AV_NOPTS_VALUE)
+            s->in[j].seen_at[i] = in->active;
+    }
+    if (in->was_lost) {
+        in->was_lost = 0;
+        in->back_active = in->active;
+    }
+}
+
+/**
+ * How long (in output ticks) another input has sent frames since input i's
+ * last frame. Measured by the others' own timestamps, so that inputs on
+ * other clocks count the same.
+ */
+static int64_t silence_of(const PolarSwitchContext *s, int i, int *by)
+{
+    const PSInput *in = &s->in[i];
+    int64_t most = 0;
+
+    for (int j = 0; j < s->nb_inputs; j++) {
+        const PSInput *other = &s->in[j];
+        if (j == i || other->v.last_pts == AV_NOPTS_VALUE ||
+            in->seen_at[j] == AV_NOPTS_VALUE || input_ended(s, j) ||
+            other->active - in->seen_at[j] <= most)
+            continue;
+        most = other->active - in->seen_at[j];
+        *by = j;
+    }
+    return most;
+}
+
+/**
+ * Whether input i is lost: it has sent no frame while another sent the
+ * timeout's worth of them, and for the timeout of real time (files read
+ * faster than real time, one ahead of another, are not lost).
+ */
+static int input_lost(const PolarSwitchContext *s, int i)
+{
+    int by;
+
+    return s->timeout_pts && !s->in[i].status && s->in[i].arrival &&
+           av_gettime_relative() - s->in[i].arrival > s->timeout &&
+           silence_of(s, i, &by) > s->timeout_pts;
+}
+
 /**
  * Whether input i's frame, rebased onto the output's timeline, stays within
  * the timeline unit's range, and its offset within twice that: no sum of
@@ -480,7 +584,7 @@ static int take_video(AVFilterContext *ctx, int i)
     PolarSwitchContext *s = ctx->priv;
     PSInput *in = &s->in[i];
     AVFrame *frame;
-    int64_t jump, pts;
+    int64_t jump, pts, prev_pts;
     int ret;
 
     for (;;) {
@@ -492,6 +596,7 @@ static int take_video(AVFilterContext *ctx, int i)
         }
         in->v.refuse_level = i == s->shown ? AV_LOG_ERROR :
                              in->refused   ? AV_LOG_DEBUG : AV_LOG_WARNING;
+        prev_pts = in->v.last_pts;
         ret = ff_polaroverture_input_take(ctx, &in->v, frame, "", &jump);
         if (ret >= 0 && !offset_in_range(ctx, i, frame))
             ret = AVERROR(EINVAL);
@@ -510,25 +615,25 @@ static int take_video(AVFilterContext *ctx, int i)
         av_log(ctx, AV_LOG_WARNING, "Input %d: its frames can be shown "
                "again\n", i);
     in->refused = 0;
-    in->arrival = av_gettime_relative();
+    note_arrival(s, i, prev_pts);
     frame->pts += in->offset;
     av_frame_free(&in->frame);
     in->frame = frame;
     return 1;
 }
 
-/** Whether input i has ended: its status taken and no frame left. */
-static int input_ended(const PolarSwitchContext *s, int i)
-{
-    return s->in[i].status && !ff_inlink_queued_frames(s->in[i].v.link);
-}
-
 /** Whether input k cannot be taken to now, and why. */
 static int cannot_take(const PolarSwitchContext *s, int k, char *why,
                        size_t size)
 {
+    int by = -1;
+    int64_t silence = silence_of(s, k, &by);
+
     if (input_ended(s, k))
         snprintf(why, size, "input %d has ended", k);
+    else if (input_lost(s, k))
+        snprintf(why, size, "input %d is lost: no frame while input %d sent "
+                 "%.3f s of them", k, by, seconds(s, silence));
     else if (s->in[k].refused)
         snprintf(why, size, "input %d%s", k, s->in[k].v.error);
     else if (!s->in[k].frame && !ff_inlink_queued_frames(s->in[k].v.link))
@@ -752,25 +857,31 @@ static void end_transition(PolarSwitchContext *s)
 {
     PSInput *in = &s->in[s->incoming];
 
-    s->shown    = s->incoming;
-    s->incoming = -1;
-    s->start    = AV_NOPTS_VALUE;
-    s->handover = HANDOVER_SWITCH;
+    s->shown      = s->incoming;
+    s->incoming   = -1;
+    s->start      = AV_NOPTS_VALUE;
+    s->handover   = HANDOVER_SWITCH;
+    s->lost_shown = 0;
     /* a frame it has that was not output yet comes first */
     s->waiting  = in->frame && in->frame->pts > s->last_out;
 }
 
 /**
  * The input whose next frame moves the video on: the shown one; once it
- * has ended, the incoming one or the first that goes on (the incoming
- * one's last frame is then held); -1 if none.
+ * has ended or is lost, the incoming one or the first that goes on (the
+ * incoming one's last frame is then held); -1 if none.
  */
 static int video_driver(const PolarSwitchContext *s)
 {
-    if (!input_ended(s, s->shown))
+    if (!input_ended(s, s->shown) && !s->lost_shown)
         return s->shown;
-    if (s->incoming >= 0 && !input_ended(s, s->incoming))
+    if (s->incoming >= 0 && !input_ended(s, s->incoming) &&
+        !input_lost(s, s->incoming))
         return s->incoming;
+    for (int i = 0; i < s->nb_inputs; i++)
+        if (!input_ended(s, i) && !input_lost(s, i) &&
+            (i != s->shown || !s->lost_shown))
+            return i;
     for (int i = 0; i < s->nb_inputs; i++)
         if (!input_ended(s, i))
             return i;
@@ -813,7 +924,14 @@ static int step_held(AVFilterContext *ctx)
         s->handover = HANDOVER_SWITCH;
         return 1;
     }
-    if ((ret = take_video(ctx, pacer)) <= 0) {
+    /* for a lost input, the pacer's newest frame may not be out yet (it
+     * was taken while the shown input was not lost yet) */
+    if (s->lost_shown && s->in[pacer].frame &&
+        s->in[pacer].frame->pts > s->last_out)
+        ret = 1;
+    else
+        ret = take_video(ctx, pacer);
+    if (ret <= 0) {
         /* it may have just ended: then look again */
         if (!ret && s->in[pacer].status)
             return 1;
@@ -823,7 +941,9 @@ static int step_held(AVFilterContext *ctx)
     }
     pts = s->in[pacer].frame->pts;
     if (s->incoming < 0) {
-        if (!follow_timeline(s, pacer))
+        /* a lost input's gap is real time, kept; an ended input's next
+         * frames follow on */
+        if (s->lost_shown ? pts <= s->last_out : !follow_timeline(s, pacer))
             return 1;
         pts = s->in[pacer].frame->pts;
         return output_ref(ctx, held, pts,
@@ -843,6 +963,70 @@ static int step_held(AVFilterContext *ctx)
 }
 
 /**
+ * The shown input is lost: its last frame is held (by step_held()), and a
+ * transition goes to the fallback if there is one to go to.
+ */
+static void lose_shown(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+    char why[256];
+    int by = -1;
+    int64_t silence = silence_of(s, s->shown, &by);
+
+    if (s->lost_shown)
+        return;
+    s->lost_shown = 1;
+    s->in[s->shown].was_lost = 1;
+    s->in[s->shown].back_active = AV_NOPTS_VALUE;
+    av_log(ctx, AV_LOG_WARNING, "Input %d, shown, is lost: no frame while "
+           "input %d sent %.3f s of them; its last frame is held\n", s->shown,
+           by, seconds(s, silence));
+    if (s->fallback < 0 || s->fallback == s->shown || s->incoming >= 0)
+        return;
+    if (cannot_take(s, s->fallback, why, sizeof(why))) {
+        av_log(ctx, AV_LOG_WARNING, "The fallback cannot be switched to: "
+               "%s\n", why);
+        return;
+    }
+    av_log(ctx, AV_LOG_WARNING, "Switch to the fallback, input %d\n",
+           s->fallback);
+    s->return_to = s->shown;
+    s->incoming  = s->fallback;
+    s->start     = AV_NOPTS_VALUE;
+}
+
+/**
+ * autoreturn: back to the input lost from once it has sent frames for the
+ * timeout again, if nothing else was taken since.
+ */
+static void auto_return(AVFilterContext *ctx)
+{
+    PolarSwitchContext *s = ctx->priv;
+    PSInput *in;
+
+    if (!s->autoreturn || s->return_to < 0 || s->incoming >= 0 ||
+        s->cut_to >= 0 || s->switch_to >= 0)
+        return;
+    in = &s->in[s->return_to];
+    if (input_ended(s, s->return_to)) {
+        s->return_to = -1;
+        return;
+    }
+    if (input_lost(s, s->return_to)) {
+        in->was_lost = 1;
+        in->back_active = AV_NOPTS_VALUE;
+        return;
+    }
+    if (in->back_active == AV_NOPTS_VALUE ||
+        in->active - in->back_active < s->timeout_pts)
+        return;
+    av_log(ctx, AV_LOG_WARNING, "Input %d sends frames again: switch back "
+           "to it\n", s->return_to);
+    s->switch_to = s->return_to;
+    s->return_to = -1;
+}
+
+/**
  * Apply the takes the commands asked for since the last step: the one
  * place where they change what is shown. One that can no longer be made
  * (its input ended meanwhile) is dropped.
@@ -850,17 +1034,21 @@ static int step_held(AVFilterContext *ctx)
 static void apply_takes(AVFilterContext *ctx)
 {
     PolarSwitchContext *s = ctx->priv;
-    int cut = s->cut_to, to = s->switch_to;
+    int cut, to;
     char why[256];
 
+    auto_return(ctx);
+    cut = s->cut_to;
+    to  = s->switch_to;
     s->cut_to = s->switch_to = -1;
     if (cut >= 0 && cannot_take(s, cut, why, sizeof(why))) {
         av_log(ctx, AV_LOG_WARNING, "The cut to input %d is dropped: %s\n",
                cut, why);
     } else if (cut >= 0) {
-        s->incoming = -1;
-        s->start    = AV_NOPTS_VALUE;
-        s->shown    = cut;
+        s->incoming   = -1;
+        s->start      = AV_NOPTS_VALUE;
+        s->lost_shown = 0;
+        s->shown      = cut;
         s->handover = HANDOVER_CUT;
         s->waiting  = !!s->in[cut].frame;
     }
@@ -895,8 +1083,20 @@ static int step_video(AVFilterContext *ctx)
         if (!ret) {
             if (input_ended(s, s->shown))
                 return step_held(ctx);
+            if (s->lost_shown || input_lost(s, s->shown)) {
+                lose_shown(ctx);
+                return step_held(ctx);
+            }
             request_all(ctx, s->shown, 0);
             return 0;
+        }
+        if (s->lost_shown) {
+            /* back: its frames follow on from the frames held meanwhile */
+            av_log(ctx, AV_LOG_WARNING, "Input %d, shown, sends frames "
+                   "again\n", s->shown);
+            s->lost_shown = 0;
+            if (!s->handover)
+                s->handover = HANDOVER_SWITCH;
         }
         s->waiting = 1;
     }
@@ -1286,6 +1486,13 @@ static int step_all(AVFilterContext *ctx)
         ;
     if (!s->out_ended && (ret < 0 || (ret = drain_others(ctx)) < 0))
         return ret;
+    /* the frames just taken from the others may make the shown input lost */
+    if (!s->out_ended && !s->lost_shown && input_lost(s, s->shown)) {
+        while (!s->out_ended && (ret = step_video(ctx)) > 0)
+            ;
+        if (ret < 0)
+            return ret;
+    }
 
     if (aout && !s->a_done) {
         for (int i = 0; i < s->nb_inputs; i++)
@@ -1429,7 +1636,8 @@ static int status_command(AVFilterContext *ctx, char *res, int res_len)
         const int seen = in->arrival > 0, ended = input_ended(s, i);
 
         av_bprintf(&bp, "%s{\"alive\":%s,", i ? "," : "",
-                   seen && !ended && now - in->arrival <= ALIVE_US ? "true" : "false");
+                   seen && !ended && !input_lost(s, i) &&
+                   now - in->arrival <= ALIVE_US ? "true" : "false");
         json_seconds(&bp, "age", seen, (now - in->arrival) / 1e6);
         av_bprintf(&bp, ",\"ended\":%s,\"width\":%d,\"height\":%d,\"rate\":",
                    ended ? "true" : "false", in->frame ? in->frame->width : link->w,
@@ -1487,6 +1695,8 @@ static int switch_command(AVFilterContext *ctx, const char *cmd,
     if (cannot_take(s, k, why, sizeof(why)))
         return refuse(ctx, res, res_len, cmd, args, why);
 
+    /* the operator's take: no automatic one back */
+    s->return_to = -1;
     /* the programme taken from goes to the preview, as on a mixer */
     if (k == s->preview)
         s->preview = from;

@@ -8,6 +8,7 @@
 
 #include <malloc.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -335,7 +336,9 @@ static void polarswitch_live(void)
     int value[64], n, ok;
     char res[256] = "";
 
-    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.2:transition=fade", 3, -1) < 0) {
+    /* (timeout=0: input 0, silent while the others send 200 frames, is
+     * not lost; polarswitch_loss() tests that) */
+    if (make_graph(&g, "polarswitch", "inputs=3:duration=0.2:transition=fade:timeout=0", 3, -1) < 0) {
         check(0, "polarswitch: graph");
         return;
     }
@@ -717,6 +720,101 @@ static void polarswitch_operator(void)
     free_graph(&g);
 }
 
+/* "N: pts/who ..." of n frames, who the input their value names (10: 0,
+ * 100: 1, 250: 2, else a mix) */
+static void frames_of(char *out, int size, const int64_t *pts, const int *value, int n)
+{
+    int len = snprintf(out, size, "%d:", n);
+
+    for (int i = 0; i < n && len < size; i++)
+        len += snprintf(out + len, size - len, " %d/%s", (int)pts[i],
+                        value[i] == 10 ? "0" : value[i] == 100 ? "1" : value[i] == 250 ? "2" : "mix");
+}
+
+/* Loss (SPEC 7.1): the shown input sends nothing while the others go on
+ * for more than timeout: its last frame is held, paced by them; with a
+ * fallback, a transition goes there; with autoreturn, back once the lost
+ * input has sent frames for the timeout again. A take to a lost input is
+ * refused with the reason. */
+static void polarswitch_loss(void)
+{
+    Graph g;
+    int64_t pts[64];
+    int value[64], n, ok = 1;
+    char res[256] = "", got[512];
+
+    /* timeout 0.2 s: 5 frames; transitions of 2 frames */
+    if (make_graph(&g, "polarswitch", "inputs=3:timeout=0.2:fallback=2:autoreturn=1:"
+                   "duration=0.08:transition=fade", 3, -1) < 0) {
+        check(0, "polarswitch loss: graph");
+        return;
+    }
+    for (int k = 0; k < 4; k++) {
+        push(&g, 1, k, 100);
+        push(&g, 2, k, 250);
+        push(&g, 0, k, 10);
+    }
+    ok &= drain(&g, pts, 64, value) == 4;
+    /* input 0 stops after its frame 3; 1 and 2 go on, and so does real
+     * time: lost once they have sent more than 5 frames (0.2 s), at 9 */
+    n = 0;
+    for (int k = 4; k < 16; k++) {
+        if (k == 9)
+            usleep(250000);
+        push(&g, 1, k, 100);
+        push(&g, 2, k, 250);
+        n += drain(&g, pts + n, 64 - n, value + n);
+    }
+    frames_of(got, sizeof(got), pts, value, n);
+    check_str(got, "8: 8/0 9/mix 10/2 11/2 12/2 13/2 14/2 15/2",
+              "polarswitch: input 0 lost at input 1's frame 9: a transition from its last frame "
+              "to the fallback (2), from 2's newest frame (8) on, then 2");
+    check(avfilter_graph_send_command(g.graph, "f", "cut", "0", res, sizeof(res), 0) < 0 &&
+          !strcmp(res, "input 0 is lost: no frame while input 1 sent 0.480 s of them"),
+          "polarswitch: a cut to the lost input is refused, with the reason");
+    if (strcmp(res, "input 0 is lost: no frame while input 1 sent 0.480 s of them"))
+        printf("#   got: %s\n", res);
+    /* input 0 comes back: after 5 of its frames (the timeout), back to it */
+    n = 0;
+    for (int k = 16; k < 28; k++) {
+        push(&g, 0, k, 10);
+        push(&g, 1, k, 100);
+        push(&g, 2, k, 250);
+        n += drain(&g, pts + n, 64 - n, value + n);
+    }
+    frames_of(got, sizeof(got), pts, value, n);
+    check_str(got, "12: 16/2 17/2 18/2 19/2 20/2 21/2 22/mix 23/0 24/0 25/0 26/0 27/0",
+              "polarswitch: autoreturn: input 0 back for the timeout, a transition back to it");
+    free_graph(&g);
+
+    /* without a fallback: the last frame held, then the input itself again */
+    if (make_graph(&g, "polarswitch", "timeout=0.2", 2, -1) < 0) {
+        check(0, "polarswitch loss: graph");
+        return;
+    }
+    for (int k = 0; k < 4; k++) {
+        push(&g, 1, k, 100);
+        push(&g, 0, k, 10);
+    }
+    ok &= drain(&g, pts, 64, value) == 4;
+    n = 0;
+    for (int k = 4; k < 12; k++) {
+        if (k == 9)
+            usleep(250000);
+        push(&g, 1, k, 100);
+        n += drain(&g, pts + n, 64 - n, value + n);
+    }
+    push(&g, 0, 12, 10);
+    push(&g, 1, 12, 100);
+    push(&g, 0, 13, 10);
+    n += drain(&g, pts + n, 64 - n, value + n);
+    frames_of(got, sizeof(got), pts, value, n);
+    check_str(got, "5: 9/0 10/0 11/0 12/0 13/0",
+              "polarswitch: without a fallback, input 0's last frame held from 9, then its own frames");
+    check(ok, "polarswitch loss: the frames before the loss");
+    free_graph(&g);
+}
+
 /* The input numbered fail ends in an error: the output ends with it, after
  * every frame (as xfade forwards an input's status) */
 static void input_error(const char *filter, const char *args, int fail)
@@ -896,10 +994,15 @@ static void polarswitch_audio_error(int fail_audio)
 
 int main(int argc, char **argv)
 {
-    av_log_set_level(AV_LOG_QUIET);
+    /* LIVE_API_LOG=32: the filters' messages too, to debug */
+    av_log_set_level(getenv("LIVE_API_LOG") ? atoi(getenv("LIVE_API_LOG")) : AV_LOG_QUIET);
     /* one test alone, by its name (to run it under a debugger) */
     if (argc > 1 && !strcmp(argv[1], "polarswitch_config_failures")) {
         polarswitch_config_failures();
+        return failures ? 1 : 0;
+    }
+    if (argc > 1 && !strcmp(argv[1], "polarswitch_loss")) {
+        polarswitch_loss();
         return failures ? 1 : 0;
     }
     polaroverture_late_second();
@@ -911,6 +1014,7 @@ int main(int argc, char **argv)
     isolated(queued_polarswitch, "polarswitch: commands queued at each frame");
     isolated(queued_polaroverture, "polaroverture: commands queued at each frame");
     isolated(polarswitch_operator, "polarswitch: the operator's commands and tally");
+    isolated(polarswitch_loss, "polarswitch: an input lost");
     /* the transition from 0.2 s to 0.36 s, then the second fails at its end */
     input_error("polaroverture", "offset=0.2:duration=0.16", 1);
     /* the main input fails during the transition (its last frame is held) */
