@@ -187,6 +187,21 @@ static int end_input(AVFilterContext *video, AVFilterContext *audio)
 }
 
 /*
+ * A runtime command to the filter named target, sent now or queued by time
+ * (as sendcmd and ffmpeg's "C" key queue them) to run at the frame at or
+ * after now + 0 to 3 frames of 25 fps: inside ff_inlink_consume_frame(), in
+ * the middle of a step of the filter.
+ */
+static void command(AVFilterGraph *graph, const char *target, const char *cmd,
+                    const char *arg, Input *in, double now)
+{
+    if (byte(in) % 3)
+        avfilter_graph_send_command(graph, target, cmd, arg, NULL, 0, 0);
+    else
+        avfilter_graph_queue_command(graph, target, cmd, arg, 0, now + (byte(in) % 4) / 25.0);
+}
+
+/*
  * polarswitch: 2 to 4 video inputs, with audio or not, frames pushed in an
  * order the bytes choose (an input ahead, stalled, ending early), and
  * switch, cut and shape commands among them.
@@ -195,7 +210,11 @@ static int fuzz_polarswitch(Input *in)
 {
     static const char *const cmds[][2] = { { "switch", "1" }, { "switch", "0" }, { "cut", "2" },
         { "cut", "1" }, { "switch", "3" }, { "switch", "x" }, { "curve", "rose3" }, { "x0", "1e35" },
-        { "softness", "0.4" }, { "spin", "3" }, { "cut", "0" }, { "reach", "0.2" } };
+        { "softness", "0.4" }, { "spin", "3" }, { "cut", "0" }, { "reach", "0.2" }, { "switch", "" },
+        { "cut", "" }, { "preview", "2" }, { "preview", "0" }, { "status", "" } };
+    /* every filter named: avfilter_graph_queue_command() compares the
+     * target with each filter's name, NULL or not (FFmpeg's bug) */
+    static const char *const names[] = { "v0", "a0", "v1", "a1", "v2", "a2", "v3", "a3" };
     AVFilterGraph *graph = avfilter_graph_alloc();
     AVFilterContext *vsrc[4] = { NULL }, *asrc[4] = { NULL }, *vsink = NULL, *asink = NULL, *ps;
     int n = 2 + byte(in) % 3, audio = byte(in) & 1, w = 1 + byte(in) % 24, h = 1 + byte(in) % 24;
@@ -207,29 +226,31 @@ static int fuzz_polarswitch(Input *in)
     if (!graph)
         return 0;
     graph->nb_threads = 1 + byte(in) % 2;
-    snprintf(args, sizeof(args), "inputs=%d:audio=%d:duration=%d:curve=%s:softness=%g:map=%d",
+    snprintf(args, sizeof(args), "inputs=%d:audio=%d:duration=%d:curve=%s:softness=%g:map=%d:"
+             "fallback=%d:timeout=%d:autoreturn=%d",
              n, audio, 1 + (int)(byte(in) % 5) * 40000, curves[byte(in) % FF_ARRAY_ELEMS(curves)],
-             (byte(in) % 4) / 4.0, byte(in) % n);
+             (byte(in) % 4) / 4.0, byte(in) % n, (int)(byte(in) % (n + 1)) - 1,
+             (int)(byte(in) % 3) * 40000, byte(in) & 1);
     if (!(ps = avfilter_graph_alloc_filter(graph, avfilter_get_by_name("polarswitch"), "ps")) ||
         avfilter_init_str(ps, args) < 0)
         goto end;
     for (int i = 0; i < n; i++) {
         snprintf(args, sizeof(args), "video_size=%dx%d:pix_fmt=%d:time_base=1/%d:pixel_aspect=1/1",
                  w, h, AV_PIX_FMT_YUV420P, i && byte(in) % 4 == 0 ? 50 : 25);
-        if (avfilter_graph_create_filter(&vsrc[i], avfilter_get_by_name("buffer"), NULL, args, NULL, graph) < 0 ||
+        if (avfilter_graph_create_filter(&vsrc[i], avfilter_get_by_name("buffer"), names[2 * i], args, NULL, graph) < 0 ||
             avfilter_link(vsrc[i], 0, ps, audio ? 2 * i : i) < 0)
             goto end;
         if (!audio)
             continue;
         snprintf(args, sizeof(args), "sample_rate=8000:sample_fmt=%s:channel_layout=mono:time_base=1/8000",
                  av_get_sample_fmt_name(afmt));
-        if (avfilter_graph_create_filter(&asrc[i], avfilter_get_by_name("abuffer"), NULL, args, NULL, graph) < 0 ||
+        if (avfilter_graph_create_filter(&asrc[i], avfilter_get_by_name("abuffer"), names[2 * i + 1], args, NULL, graph) < 0 ||
             avfilter_link(asrc[i], 0, ps, 2 * i + 1) < 0)
             goto end;
     }
-    if (avfilter_graph_create_filter(&vsink, avfilter_get_by_name("buffersink"), NULL, NULL, NULL, graph) < 0 ||
+    if (avfilter_graph_create_filter(&vsink, avfilter_get_by_name("buffersink"), "v", NULL, NULL, graph) < 0 ||
         avfilter_link(ps, 0, vsink, 0) < 0 ||
-        (audio && (avfilter_graph_create_filter(&asink, avfilter_get_by_name("abuffersink"), NULL, NULL, NULL, graph) < 0 ||
+        (audio && (avfilter_graph_create_filter(&asink, avfilter_get_by_name("abuffersink"), "a", NULL, NULL, graph) < 0 ||
                    avfilter_link(ps, 1, asink, 0) < 0)) ||
         avfilter_graph_config(graph, NULL) < 0)
         goto end;
@@ -246,11 +267,11 @@ static int fuzz_polarswitch(Input *in)
             int c = byte(in) % FF_ARRAY_ELEMS(cmds);
 
             if (byte(in) % 4) {
-                avfilter_graph_send_command(graph, "ps", cmds[c][0], cmds[c][1], NULL, 0, 0);
+                command(graph, "ps", cmds[c][0], cmds[c][1], in, count[i] / 25.0);
             } else {
                 expression(in, expr, sizeof(expr));
-                avfilter_graph_send_command(graph, "ps", (const char *[]){ "curve", "x0", "y0" }[c % 3],
-                                            expr, NULL, 0, 0);
+                command(graph, "ps", (const char *[]){ "curve", "x0", "y0" }[c % 3], expr, in,
+                        count[i] / 25.0);
             }
         } else if (!ended[i]) {
             /* now and then a frame out of order or of another size */
@@ -400,11 +421,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             int c = byte(&in) % FF_ARRAY_ELEMS(cmds);
 
             if (byte(&in) % 4) {
-                avfilter_graph_send_command(graph, "po", cmds[c][0], cmds[c][1], NULL, 0, 0);
+                command(graph, "po", cmds[c][0], cmds[c][1], &in, n / 25.0);
             } else {
                 expression(&in, expr, sizeof(expr));
-                avfilter_graph_send_command(graph, "po", (const char *[]){ "curve", "x0", "y0" }[c % 3],
-                                            expr, NULL, 0, 0);
+                command(graph, "po", (const char *[]){ "curve", "x0", "y0" }[c % 3], expr, &in,
+                        n / 25.0);
             }
         }
         while ((ret = av_buffersink_get_frame(sink, frame)) >= 0)
