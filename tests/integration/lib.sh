@@ -23,7 +23,7 @@ check_eq() {
 }
 
 # every run ends by itself: a hang is a failure, not a stuck suite
-ff() { timeout 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error "$@"; }
+ff() { timeout -k 5 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error "$@"; }
 
 # the major version of the FFmpeg under test (its libraries' messages differ)
 ff_major() { "$FFMPEG" -version | sed -n '1s/^ffmpeg version n\{0,1\}\([0-9]*\).*/\1/p'; }
