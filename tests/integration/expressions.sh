@@ -112,8 +112,10 @@ else
     mixer=
     stop_mixer() { [ -z "$mixer" ] || kill "$mixer" 2>/dev/null; wait 2>/dev/null; }
     trap stop_mixer EXIT
-    timeout -k 1 25 "$FFMPEG" -nostdin -hide_banner -loglevel error -filter_complex \
-        "testsrc2=s=$S:r=25:d=20[a];smptehdbars=s=$S:r=25:d=20[b];[a][b]polarswitch=duration=0.4,realtime,zmq=b=tcp\\\\://127.0.0.1\\\\:$port" \
+    # (sources read in real time by -re: the minimal builds have no realtime filter)
+    timeout -k 1 25 "$FFMPEG" -nostdin -hide_banner -loglevel error \
+        -re -f lavfi -i "testsrc2=s=$S:r=25:d=20" -re -f lavfi -i "smptehdbars=s=$S:r=25:d=20" -filter_complex \
+        "[0:v][1:v]polarswitch=duration=0.4,zmq=b=tcp\\\\://127.0.0.1\\\\:$port" \
         -f null - 2>zmq.log &
     mixer=$!
     zmq() { echo "polarswitch $1" | timeout 10 "$BUILD/bin/zmqsend" -b "tcp://127.0.0.1:$port" 2>&1 | tr '\n' '|'; }

@@ -45,5 +45,8 @@ ff -loglevel warning -reinit_filter 0 -f lavfi -i "smptehdbars=s=160x90:r=25:d=6
     -filter_complex "$(printf '%s\n' "$graph" | sed 's/\[1:a\]/[3:a]/; s/\[1:v\]/[2:v]/; s/\[0:a\]/[1:a]/')" \
     -map "[vz]" -map "[a]" -f framecrc "$WORK/kept.crc" 2>"$WORK/kept.log"
 rc=$?
-check_eq "doc/live.md's graph, a camera changing size: exit status, 150 frames, no restart" \
-    "$rc:$(grep -c '^0,' "$WORK/kept.crc"):$(grep -c 'starts over' "$WORK/kept.log")" "0:150:0"
+# (150 frames, one for each of camera 0's; 7.1's ffmpeg, which reads these
+# inputs in another order, gives held frames after them)
+n=$(grep -c '^0,' "$WORK/kept.crc")
+check "doc/live.md's graph, a camera changing size: exit status $rc, $n frames (150 or more), no restart" \
+    test "$rc:$(grep -c 'starts over' "$WORK/kept.log")" = "0:0" -a "$n" -ge 150

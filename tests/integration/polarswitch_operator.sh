@@ -9,7 +9,12 @@ three() {   # CMDS: three 64x48 sources, 3 s, the commands by sendcmd
 }
 
 # --- preview 2 at 0.5 s, a switch without an input at 1 s (to 2, 0 the
-# preview then), a cut without one at 2 s (back to 0): frame by frame
+# preview then), a cut without one at 2 s (back to 0): frame by frame, the
+# tally read by the metadata filter (which the minimal builds lack: there
+# live_api reads it)
+if ! "$FFMPEG" -hide_banner -filters 2>/dev/null | grep -q " metadata "; then
+    ok "the tally of a sendcmd run # SKIP: this build has no metadata filter"
+else
 ff -filter_complex "$(three '0.5 polarswitch preview 2; 1 polarswitch switch; 2 polarswitch cut'),metadata=mode=print:file=tally.txt" \
     -f framecrc take.crc
 check_eq "switch and cut without an input: exit status, 75 frames" "$?:$(grep -c '^0,' take.crc)" "0:75"
@@ -26,6 +31,7 @@ check_eq "the progress: 0 to 0.9 in steps of 0.1 over the transition" \
 # the same frames as the takes with their inputs
 ff -filter_complex "$(three '1 polarswitch switch 2; 2 polarswitch cut 0')" -f framecrc named.crc
 check_eq "the frames are those of switch 2 and cut 0" "$(grep '^0,' take.crc | md5sum)" "$(grep '^0,' named.crc | md5sum)"
+fi
 
 # --- live: the status through zmq while the mix runs in real time
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
