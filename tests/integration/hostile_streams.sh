@@ -12,7 +12,7 @@ huge="testsrc2=s=$S:r=25:d=2,setpts='1e18*if(mod(N,2),-1,1)'[a];smptehdbars=s=$S
 for filter in "polaroverture=duration=0.4" "polarswitch=duration=0.4"; do
     ff -loglevel error -filter_complex "$huge$filter" -f null - 2>"$WORK/huge.log"
     rc=$?
-    check "${filter%%=*}: timestamps of +-1e18 are refused (exit status $rc)" failed_cleanly $rc
+    check "${filter%%=*}: timestamps of +-1e18 are refused (exit status $rc)" failed_while_filtering $rc
     case $filter in
         polaroverture*) who="The main input" ;;
         *) who="Input 0" ;;

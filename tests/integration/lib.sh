@@ -48,6 +48,13 @@ failed_cleanly() {
     esac
 }
 
+# failed_while_filtering RC: the exit status of an error while filtering: a
+# clean failure, or 0 from FFmpeg 5.1's ffmpeg, which ends with status 0
+# after one (the caller checks the error's message)
+failed_while_filtering() {
+    failed_cleanly "$1" || { [ "$1" -eq 0 ] && [ "$(ff_major)" -le 5 ]; }
+}
+
 # --- the README's examples, as a user checks their results
 
 # readme_clips SECONDS: the README's first.mp4 and second.mp4, H.264/AAC,

@@ -163,13 +163,7 @@ if cc -O2 -shared -fPIC -o opencl_fail.so "$TOP/tests/integration/opencl_fail.c"
             timeout 300 "$FFMPEG" -nostdin -y -hide_banner -loglevel error $GPU -filter_complex "testsrc2=s=96x64:r=25:d=1,format=$sw[a];smptehdbars=s=96x64:r=25:d=1,format=$sw[b];[a][b]polaroverture_opencl=offset=0.2:duration=0.2,hwdownload,format=yuv420p" \
             -f framecrc /dev/null 2>failing.log
         rc=$?
-        # (the system's ffmpeg, 5.1, ends with status 0 after an error
-        # while filtering)
-        if [ -n "${DROP_IN-}" ] && [ "$rc" -eq 0 ]; then
-            ok "$1 fails: ffmpeg ends (exit status 0, as 5.1's does)"
-        else
-            check "$1 fails: a clean error (exit status $rc)" failed_cleanly "$rc"
-        fi
+        check "$1 fails: a clean error (exit status $rc)" failed_while_filtering "$rc"
         check_eq "$1 fails: the error" \
             "$(sed -n 's/^\[Parsed_polaroverture_opencl[^]]*\] //p' failing.log | head -n 1)" "$3"
         check_eq "$1 fails: the queue finished, then released" "$(cat cl.log 2>/dev/null | tr '\n' ' ')" "fail finish release "
